@@ -1,0 +1,217 @@
+//! `dvk run`: options shared by the window and the headless runner.
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use dvk::run::{
+    ConsoleMode, Exit, Load, OnHalt, RomSource, RunConfig, parse_octal, parse_type_text,
+};
+use std::io::{IsTerminal, Read};
+use std::path::PathBuf;
+use std::sync::mpsc;
+
+#[derive(Clone, Copy, ValueEnum, Default, Debug)]
+enum ConsoleArg {
+    /// KOI-7 (with SO/SI shifts) translated to UTF-8.
+    #[default]
+    Utf8,
+    /// Byte for byte.
+    Raw,
+}
+
+#[derive(Clone, Copy, ValueEnum, Debug)]
+enum OnHaltArg {
+    /// Stop the run (exit 3) and print the reason, PC and registers.
+    Stop,
+    /// Let the ROM's monitor handle it.
+    Monitor,
+}
+
+#[derive(Clone, Copy, ValueEnum, Debug, Default, PartialEq, Eq)]
+enum Switch {
+    On,
+    #[default]
+    Off,
+}
+
+/// Options of `dvk run`.
+#[derive(Args, Debug, Default)]
+pub struct RunArgs {
+    /// Run without a window: console on stdin/stdout.
+    #[arg(long)]
+    headless: bool,
+    /// Load a raw memory image at ADDR (octal, default 0). Repeatable.
+    #[arg(long, value_name = "FILE[@ADDR]")]
+    load: Vec<String>,
+    /// Load an absolute-loader tape; start from its end record.
+    #[arg(long, value_name = "FILE")]
+    lda: Vec<PathBuf>,
+    /// Start in USER mode at ADDR (octal), without the power-up path.
+    #[arg(long, value_name = "ADDR")]
+    start: Option<String>,
+    /// PS for --start (octal).
+    #[arg(long, value_name = "VALUE", default_value = "340")]
+    ps: String,
+    /// HALT-mode ROM image (8192 bytes at 140000).
+    #[arg(long, value_name = "FILE")]
+    rom: Option<PathBuf>,
+    /// Start-up mode jumpers (0-7), read by RSEL.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=7))]
+    boot_mode: u8,
+    /// Stop with exit 0 as soon as the console output contains TEXT.
+    #[arg(long, value_name = "TEXT")]
+    until: Option<String>,
+    /// Stop with exit 2 after N CPU cycles (8 MHz) if nothing else stopped the run.
+    #[arg(long, value_name = "N")]
+    max_cycles: Option<u64>,
+    /// On entering HALT mode: stop, or let the ROM's monitor run (default: monitor with a
+    /// ROM, stop without).
+    #[arg(long, value_enum)]
+    on_halt: Option<OnHaltArg>,
+    /// Keystrokes for the console; escapes \r \n \e \t \\ \NNN (octal).
+    #[arg(long = "type", value_name = "TEXT")]
+    type_text: Option<String>,
+    /// Milliseconds between typed keys.
+    #[arg(long, value_name = "MS", default_value_t = 50)]
+    type_delay: u64,
+    /// Console output translation.
+    #[arg(long, value_enum, default_value_t)]
+    console: ConsoleArg,
+    /// Print R0-R7, PS, mode and the cycle count at exit.
+    #[arg(long)]
+    regs: bool,
+    /// Write one line per instruction (cycle, PC, disassembly, registers) to FILE.
+    #[arg(long, value_name = "FILE")]
+    trace: Option<PathBuf>,
+    /// The board's 50 Hz EVNT timer switch (vector 100).
+    #[arg(long, value_enum, default_value_t)]
+    clock: Switch,
+}
+
+fn split_load(spec: &str) -> Result<(PathBuf, u16)> {
+    match spec.rsplit_once('@') {
+        Some((file, addr)) => {
+            let addr = parse_octal(addr, "load address").map_err(anyhow::Error::msg)?;
+            Ok((PathBuf::from(file), addr))
+        }
+        None => Ok((PathBuf::from(spec), 0)),
+    }
+}
+
+impl RunArgs {
+    fn config(&self) -> Result<RunConfig> {
+        let mut loads = Vec::new();
+        for spec in &self.load {
+            let (path, addr) = split_load(spec)?;
+            loads.push(Load::Image(path, addr));
+        }
+        loads.extend(self.lda.iter().cloned().map(Load::Lda));
+        let start = self
+            .start
+            .as_deref()
+            .map(|s| parse_octal(s, "--start address"))
+            .transpose()
+            .map_err(anyhow::Error::msg)?;
+        let ps = parse_octal(&self.ps, "--ps value").map_err(anyhow::Error::msg)?;
+        if ps > 0o377 {
+            bail!(
+                "--ps {:o}: only the low byte (0-377) can be set for a USER-mode start",
+                ps
+            );
+        }
+        let type_bytes = match &self.type_text {
+            Some(t) => parse_type_text(t).map_err(|e| anyhow::anyhow!("--type: {e}"))?,
+            None => Vec::new(),
+        };
+        Ok(RunConfig {
+            loads,
+            start,
+            ps,
+            rom: self.rom.clone().map(RomSource::File),
+            boot_mode: self.boot_mode,
+            until: self.until.clone(),
+            max_cycles: self.max_cycles,
+            on_halt: self.on_halt.map(|h| match h {
+                OnHaltArg::Stop => OnHalt::Stop,
+                OnHaltArg::Monitor => OnHalt::Monitor,
+            }),
+            type_bytes,
+            key_gap: self.type_delay * (dvk::board::CPU_HZ / 1000),
+            console: match self.console {
+                ConsoleArg::Utf8 => ConsoleMode::Utf8,
+                ConsoleArg::Raw => ConsoleMode::Raw,
+            },
+            regs: self.regs,
+            trace: self.trace.clone(),
+            clock: self.clock == Switch::On,
+        })
+    }
+}
+
+/// Standard input, when it is a terminal or a pipe, as console keystrokes (LF becomes CR,
+/// the DVK's Return key).
+fn stdin_channel() -> Option<mpsc::Receiver<Vec<u8>>> {
+    use std::os::unix::fs::FileTypeExt;
+    let stdin = std::io::stdin();
+    let is_pipe = std::fs::metadata("/dev/stdin")
+        .map(|m| m.file_type().is_fifo())
+        .unwrap_or(false);
+    if !stdin.is_terminal() && !is_pipe {
+        return None;
+    }
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let mut buf = [0u8; 256];
+        let mut lock = stdin.lock();
+        while let Ok(n) = lock.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            let bytes: Vec<u8> = buf[..n]
+                .iter()
+                .map(|&b| if b == b'\n' { b'\r' } else { b })
+                .collect();
+            if tx.send(bytes).is_err() {
+                break;
+            }
+        }
+    });
+    Some(rx)
+}
+
+/// Runs `dvk run`; returns the process exit code.
+pub fn main(args: RunArgs) -> Result<i32> {
+    if !args.headless {
+        bail!(
+            "no window support in this build yet: use `dvk run --headless` (console on stdin/stdout)"
+        );
+    }
+    let cfg = args.config()?;
+    let input = stdin_channel();
+    let mut stdout = std::io::stdout();
+    let outcome = dvk::run::run(&cfg, &mut stdout, input.as_ref()).context("cannot start")?;
+    let m = &outcome.machine;
+    let code = outcome.exit.code();
+    match &outcome.exit {
+        Exit::Matched => {}
+        Exit::CycleLimit => eprintln!(
+            "\ndvk: cycle limit reached ({} cycles, {:.3} s emulated)",
+            m.cpu.cycles,
+            m.seconds()
+        ),
+        Exit::Halted(stop) => {
+            eprintln!("\ndvk: stopped: {}", stop.describe());
+            if m.board.rom.is_none() {
+                eprintln!(
+                    "dvk: no ROM loaded, so stopping is the only possibility (--rom FILE lets a monitor run)"
+                );
+            }
+            if !cfg.regs {
+                eprintln!("dvk: {}", m.regs_line());
+            }
+        }
+    }
+    if cfg.regs {
+        eprintln!("dvk: {}", m.regs_line());
+    }
+    Ok(code)
+}

@@ -1,0 +1,96 @@
+//! `Machine`: the one entry type. It owns the CPU and the board and advances them together:
+//! the CPU runs a batch of instructions up to the nearest device event, then the devices
+//! whose time has come run, and the CPU is told to look at its interrupt lines again.
+
+use crate::board::{Board, CPU_HZ};
+use pdp11::{Cpu, HaltPolicy, Stop};
+
+/// A DVK-3: K1801VM2 on an MS 1201.02 board.
+#[derive(Debug, Clone, Default)]
+pub struct Machine {
+    /// The processor.
+    pub cpu: Cpu,
+    /// Memory and devices.
+    pub board: Board,
+}
+
+impl Machine {
+    /// A machine with no ROM, all RAM zero.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Power-up through HALT vector 000 (needs a ROM to do anything useful).
+    pub fn power_up(&mut self) {
+        let policy = self.cpu.halt_policy;
+        self.cpu.halt_policy = HaltPolicy::Enter;
+        self.cpu.power_up(&mut self.board);
+        self.cpu.halt_policy = policy;
+    }
+
+    /// Runs until the CPU clock reaches `limit` or the CPU stops.
+    pub fn run_until(&mut self, limit: u64) {
+        while self.cpu.cycles < limit && self.cpu.stop.is_none() {
+            let next = self.board.next_event_at().min(limit);
+            self.cpu.run(&mut self.board, next);
+            self.events();
+        }
+    }
+
+    /// Runs for `cycles` more CPU cycles.
+    pub fn run_for(&mut self, cycles: u64) {
+        let limit = self.cpu.cycles.saturating_add(cycles);
+        self.run_until(limit);
+    }
+
+    /// Executes one instruction (or one trap or interrupt entry), then due events.
+    /// Returns false when the CPU is waiting or stopped.
+    pub fn step(&mut self) -> bool {
+        let stepped = self.cpu.step(&mut self.board);
+        if !stepped && self.cpu.waiting {
+            // Idle until the next event so that WAIT can end.
+            self.cpu.cycles = self.cpu.cycles.max(self.board.next_event_at());
+        }
+        self.events();
+        stepped
+    }
+
+    fn events(&mut self) {
+        let now = self.cpu.cycles;
+        if now >= self.board.next_event_at() {
+            if self.board.tick(now) {
+                self.cpu.raise_evnt();
+            }
+            self.cpu.notify();
+        }
+    }
+
+    /// Takes the stop reason, if the CPU stopped.
+    pub fn take_stop(&mut self) -> Option<Stop> {
+        self.cpu.stop.take()
+    }
+
+    /// Emulated time in seconds.
+    pub fn seconds(&self) -> f64 {
+        self.cpu.cycles as f64 / CPU_HZ as f64
+    }
+
+    /// Registers, PS, mode and cycle count on one line.
+    pub fn regs_line(&self) -> String {
+        let c = &self.cpu;
+        format!(
+            "R0={:06o} R1={:06o} R2={:06o} R3={:06o} R4={:06o} R5={:06o} SP={:06o} PC={:06o} PS={:06o} {} cycles={}",
+            c.r[0],
+            c.r[1],
+            c.r[2],
+            c.r[3],
+            c.r[4],
+            c.r[5],
+            c.r[6],
+            c.r[7],
+            c.ps,
+            if c.halt_mode() { "HALT" } else { "USER" },
+            c.cycles
+        )
+    }
+}

@@ -1,0 +1,475 @@
+//! The headless runner: loads programs, starts the machine, feeds the console, watches the
+//! output, and decides when to stop. `dvk run --headless` is a thin layer over [`run`], and
+//! the integration tests call it directly, so both take the same code path.
+//!
+//! Exit codes: 0 the stop condition (`--until`) was met; 2 the cycle limit was reached;
+//! 3 the CPU entered HALT mode under `--on-halt stop` (or could not enter it); 1 bad input
+//! (reported as an error before anything runs).
+
+use crate::board::ROM_SIZE;
+use crate::loader::{self, LoadError};
+use crate::machine::Machine;
+use ksm::koi7::Koi7Decoder;
+use pdp11::{HaltPolicy, Stop};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::Receiver;
+use thiserror::Error;
+
+/// How console output is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ConsoleMode {
+    /// KOI-7 with SO/SI shifts translated to UTF-8.
+    #[default]
+    Utf8,
+    /// Byte for byte.
+    Raw,
+}
+
+/// What to do when the CPU enters HALT mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnHalt {
+    /// Stop the run (exit 3).
+    Stop,
+    /// Let the ROM's monitor run.
+    Monitor,
+}
+
+/// A program to load.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Load {
+    /// A raw memory image at an address.
+    Image(PathBuf, u16),
+    /// An absolute-loader tape.
+    Lda(PathBuf),
+}
+
+/// Everything a headless run needs.
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    /// Programs, loaded in order.
+    pub loads: Vec<Load>,
+    /// Start in USER mode here, without the power-up path.
+    pub start: Option<u16>,
+    /// PS for `start`.
+    pub ps: u16,
+    /// The HALT-mode ROM image (8 KB); `None` for no ROM.
+    pub rom: Option<RomSource>,
+    /// Start-up mode jumpers.
+    pub boot_mode: u8,
+    /// Stop with exit 0 when the console output contains this.
+    pub until: Option<String>,
+    /// Stop with exit 2 at this cycle count.
+    pub max_cycles: Option<u64>,
+    /// HALT-mode policy; `None` picks `Monitor` with a ROM and `Stop` without.
+    pub on_halt: Option<OnHalt>,
+    /// Keystrokes to type (already unescaped).
+    pub type_bytes: Vec<u8>,
+    /// Gap between typed keys, in CPU cycles.
+    pub key_gap: u64,
+    /// Console output mode.
+    pub console: ConsoleMode,
+    /// Print registers at exit.
+    pub regs: bool,
+    /// Instruction trace file.
+    pub trace: Option<PathBuf>,
+    /// The 50 Hz EVNT clock (the board's timer switch; off by default, see `board`).
+    pub clock: bool,
+}
+
+/// Where the ROM comes from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RomSource {
+    /// A file.
+    File(PathBuf),
+    /// Bytes built into the program.
+    Builtin(&'static [u8]),
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            loads: Vec::new(),
+            start: None,
+            ps: 0o340,
+            rom: None,
+            boot_mode: 1,
+            until: None,
+            max_cycles: None,
+            on_halt: None,
+            type_bytes: Vec::new(),
+            key_gap: DEFAULT_KEY_GAP,
+            console: ConsoleMode::Utf8,
+            regs: false,
+            trace: None,
+            clock: false,
+        }
+    }
+}
+
+/// 50 ms between keystrokes: a fast typist, slow enough for any polling loop.
+pub const DEFAULT_KEY_GAP: u64 = crate::board::CPU_HZ / 20;
+
+/// Errors that stop a run before it starts (exit code 1).
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// A file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// A program file is malformed or does not fit.
+    #[error("{path}: {source}")]
+    Load {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        source: LoadError,
+    },
+    /// The ROM image has the wrong size.
+    #[error("{path}: ROM image is {len} bytes; a HALT-mode ROM is exactly 8192 bytes")]
+    RomSize {
+        /// The file.
+        path: String,
+        /// Its size.
+        len: usize,
+    },
+    /// Options that contradict each other.
+    #[error("{0}")]
+    Config(String),
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Exit {
+    /// `--until` text seen.
+    Matched,
+    /// The cycle limit.
+    CycleLimit,
+    /// HALT-mode entry under the stop policy, or a dead HALT vector.
+    Halted(Stop),
+}
+
+impl Exit {
+    /// The process exit code.
+    pub fn code(&self) -> i32 {
+        match self {
+            Exit::Matched => 0,
+            Exit::CycleLimit => 2,
+            Exit::Halted(_) => 3,
+        }
+    }
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Why it ended.
+    pub exit: Exit,
+    /// Console output as shown (after the console-mode translation).
+    pub console: Vec<u8>,
+    /// The machine at the end, for inspection.
+    pub machine: Box<Machine>,
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, RunError> {
+    std::fs::read(path).map_err(|source| RunError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Builds the machine a configuration describes, ready to run.
+pub fn prepare(cfg: &RunConfig) -> Result<Machine, RunError> {
+    let mut m = Machine::new();
+    m.board.set_boot_mode(cfg.boot_mode);
+    m.board.clock_enabled = cfg.clock;
+    m.board.uart.key_gap = cfg.key_gap;
+    if let Some(rom) = &cfg.rom {
+        let (name, bytes) = match rom {
+            RomSource::File(p) => (p.display().to_string(), read(p)?),
+            RomSource::Builtin(b) => ("built-in ROM".to_string(), b.to_vec()),
+        };
+        let image: Box<[u8; ROM_SIZE]> =
+            bytes
+                .into_boxed_slice()
+                .try_into()
+                .map_err(|b: Box<[u8]>| RunError::RomSize {
+                    path: name,
+                    len: b.len(),
+                })?;
+        m.board.rom = Some(image);
+    }
+    let on_halt = match (cfg.on_halt, m.board.rom.is_some()) {
+        (Some(OnHalt::Monitor), false) => {
+            return Err(RunError::Config(
+                "--on-halt monitor needs a ROM (--rom FILE): with no ROM loaded, stop is the only possibility".into(),
+            ));
+        }
+        (Some(p), _) => p,
+        (None, true) => OnHalt::Monitor,
+        (None, false) => OnHalt::Stop,
+    };
+    let mut lda_start = None;
+    for load in &cfg.loads {
+        match load {
+            Load::Image(path, addr) => {
+                let data = read(path)?;
+                loader::load_image(&mut m.board.mem[..], &data, *addr).map_err(|source| {
+                    RunError::Load {
+                        path: path.clone(),
+                        source,
+                    }
+                })?;
+            }
+            Load::Lda(path) => {
+                let data = read(path)?;
+                let start = loader::load_lda(&mut m.board.mem[..], &data).map_err(|source| {
+                    RunError::Load {
+                        path: path.clone(),
+                        source,
+                    }
+                })?;
+                lda_start = lda_start.or(start);
+            }
+        }
+    }
+    m.board.uart.send_input(&cfg.type_bytes);
+    match (cfg.start.or(lda_start), m.board.rom.is_some()) {
+        (Some(pc), _) => m.cpu.start_user(pc, cfg.ps),
+        (None, true) => m.power_up(),
+        (None, false) => {
+            return Err(RunError::Config(
+                "nothing to start: give --start ADDR, an .LDA tape with a start address, or a ROM"
+                    .into(),
+            ));
+        }
+    }
+    m.cpu.halt_policy = match on_halt {
+        OnHalt::Stop => HaltPolicy::Stop,
+        OnHalt::Monitor => HaltPolicy::Enter,
+    };
+    Ok(m)
+}
+
+/// Cycles per runner slice: 5 ms of emulated time between looks at the console.
+const SLICE: u64 = crate::board::CPU_HZ / 200;
+
+/// Runs a prepared configuration. Console output is written to `out` as it appears;
+/// `input`, when given, supplies host keystrokes (already in console codes).
+pub fn run(
+    cfg: &RunConfig,
+    out: &mut dyn Write,
+    input: Option<&Receiver<Vec<u8>>>,
+) -> Result<Outcome, RunError> {
+    let mut m = prepare(cfg)?;
+    let mut trace = match &cfg.trace {
+        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(
+            |source| RunError::Io {
+                path: p.clone(),
+                source,
+            },
+        )?)),
+        None => None,
+    };
+    let mut decoder = Koi7Decoder::new();
+    let mut shown: Vec<u8> = Vec::new();
+    let mut scanned = 0usize;
+    let until = cfg.until.as_deref().map(str::as_bytes);
+    let limit = cfg.max_cycles.unwrap_or(u64::MAX);
+    let exit = loop {
+        if let Some(rx) = input {
+            while let Ok(bytes) = rx.try_recv() {
+                m.board.uart.send_input(&bytes);
+                m.cpu.notify();
+            }
+        }
+        let slice_end = m.cpu.cycles.saturating_add(SLICE).min(limit);
+        match trace.as_mut() {
+            Some(t) => run_traced(&mut m, slice_end, t),
+            None => m.run_until(slice_end),
+        }
+        let fresh = std::mem::take(&mut m.board.uart.output);
+        if !fresh.is_empty() {
+            let start = shown.len();
+            match cfg.console {
+                ConsoleMode::Raw => shown.extend_from_slice(&fresh),
+                ConsoleMode::Utf8 => {
+                    let mut buf = [0u8; 4];
+                    for b in fresh {
+                        if let Some(c) = decoder.push(b) {
+                            shown.extend_from_slice(c.encode_utf8(&mut buf).as_bytes());
+                        }
+                    }
+                }
+            }
+            // A closed stdout must not stop the emulation; the run's result still counts.
+            let _ = out.write_all(&shown[start..]);
+            let _ = out.flush();
+        }
+        if let Some(text) = until
+            && !text.is_empty()
+        {
+            let from = scanned.saturating_sub(text.len());
+            if shown[from..].windows(text.len()).any(|w| w == text) {
+                break Exit::Matched;
+            }
+            scanned = shown.len();
+        }
+        if let Some(stop) = m.take_stop() {
+            break Exit::Halted(stop);
+        }
+        if m.cpu.cycles >= limit {
+            break Exit::CycleLimit;
+        }
+    };
+    if let Some(t) = trace.as_mut() {
+        let _ = t.flush();
+    }
+    Ok(Outcome {
+        exit,
+        console: shown,
+        machine: Box::new(m),
+    })
+}
+
+/// Steps instruction by instruction, writing one trace line each.
+fn run_traced(m: &mut Machine, limit: u64, t: &mut dyn Write) {
+    while m.cpu.cycles < limit && m.cpu.stop.is_none() {
+        let pc = m.cpu.pc();
+        let cycle = m.cpu.cycles;
+        let interrupt = m.cpu.attention();
+        let words: Vec<u16> = (0..3)
+            .map(|i| peek_code(m, pc.wrapping_add(2 * i)).unwrap_or(0))
+            .collect();
+        let before = m.cpu.instructions;
+        if !m.step() {
+            continue;
+        }
+        if m.cpu.instructions == before && interrupt {
+            let _ = writeln!(
+                t,
+                "{cycle:>12} ------ trap/interrupt -> PC={:06o} PS={:06o}",
+                m.cpu.pc(),
+                m.cpu.ps
+            );
+            continue;
+        }
+        let d = pdp11::disassemble(&words, pc);
+        let r = &m.cpu.r;
+        let _ = writeln!(
+            t,
+            "{cycle:>12} {pc:06o} {:<28} R0={:06o} R1={:06o} R2={:06o} R3={:06o} R4={:06o} R5={:06o} SP={:06o} PS={:06o}",
+            d.text, r[0], r[1], r[2], r[3], r[4], r[5], r[6], m.cpu.ps
+        );
+    }
+}
+
+/// Reads an instruction word the way the CPU would, without side effects.
+fn peek_code(m: &Machine, addr: u16) -> Option<u16> {
+    let a = (addr & !1) as usize;
+    if m.cpu.halt_mode() {
+        if addr >= crate::board::IO_PAGE {
+            Some(u16::from_le_bytes([m.board.mem[a], m.board.mem[a + 1]]))
+        } else if addr >= crate::board::ROM_BASE {
+            let rom = m.board.rom.as_ref()?;
+            let o = a - crate::board::ROM_BASE as usize;
+            Some(u16::from_le_bytes([rom[o], rom[o + 1]]))
+        } else {
+            None
+        }
+    } else {
+        m.board.peek_user(addr)
+    }
+}
+
+/// Turns `--type` text into console bytes: `\r`, `\n`, `\e` (ESC), `\t`, `\\` and `\NNN`
+/// (one to three octal digits); other characters are encoded in KOI-7 (Cyrillic letters
+/// with SO/SI shifts around them).
+pub fn parse_type_text(text: &str) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    let mut plain = String::new();
+    let mut enc = ksm::koi7::Koi7Encoder::new();
+    let mut chars = text.chars().peekable();
+    let flush = |plain: &mut String, out: &mut Vec<u8>, enc: &mut ksm::koi7::Koi7Encoder| {
+        if !plain.is_empty() {
+            out.extend(enc.encode_lossy(plain));
+            plain.clear();
+        }
+    };
+    while let Some(c) = chars.next() {
+        if c != '\\' {
+            plain.push(c);
+            continue;
+        }
+        flush(&mut plain, &mut out, &mut enc);
+        match chars.next() {
+            Some('r') => out.push(0o15),
+            Some('n') => out.push(0o12),
+            Some('e') => out.push(0o33),
+            Some('t') => out.push(0o11),
+            Some('\\') => out.push(b'\\'),
+            Some(d @ '0'..='7') => {
+                let mut v = d as u32 - '0' as u32;
+                for _ in 0..2 {
+                    match chars.peek() {
+                        Some(&n @ '0'..='7') => {
+                            v = v * 8 + (n as u32 - '0' as u32);
+                            chars.next();
+                        }
+                        _ => break,
+                    }
+                }
+                if v > 0o377 {
+                    return Err(format!("escape \\{v:o} is larger than a byte (377)"));
+                }
+                out.push(v as u8);
+            }
+            Some(other) => {
+                return Err(format!(
+                    "unknown escape \\{other} (use \\r \\n \\e \\t \\\\ or \\NNN octal)"
+                ));
+            }
+            None => return Err("text ends with a lone backslash".into()),
+        }
+    }
+    flush(&mut plain, &mut out, &mut enc);
+    Ok(out)
+}
+
+/// Parses an octal number (PDP-11 addresses and values), naming `what` in the error.
+pub fn parse_octal(s: &str, what: &str) -> Result<u16, String> {
+    let v =
+        u32::from_str_radix(s, 8).map_err(|_| format!("{what} {s:?} is not an octal number"))?;
+    u16::try_from(v).map_err(|_| format!("{what} {s} is larger than 177777"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn type_escapes() {
+        assert_eq!(
+            parse_type_text("A\\r\\n\\e\\101\\7x").unwrap(),
+            b"A\r\n\x1bA\x07x"
+        );
+        assert!(parse_type_text("\\q").is_err());
+        assert!(parse_type_text("\\").is_err());
+        assert!(parse_type_text("\\777").is_err());
+    }
+
+    #[test]
+    fn octal() {
+        assert_eq!(parse_octal("200", "address"), Ok(0o200));
+        assert!(
+            parse_octal("208", "address")
+                .unwrap_err()
+                .contains("not an octal")
+        );
+        assert!(parse_octal("200000", "address").is_err());
+    }
+}

@@ -1,0 +1,445 @@
+//! CPU state, the run loop, traps, interrupts and HALT-mode entry.
+//!
+//! Facts relied on (hardware.md §1.2-1.4, after UKNCBTL's Processor.cpp):
+//! - PS bit 8 (0400) is the HALT-mode flag; HALT mode has its own address space.
+//! - HALT-mode entry reads the new PC/PS from `(SEL & 177400) | vector` in HALT space and
+//!   loads all nine PS bits; the old PC/PS are kept in CPC/CPS, not pushed.
+//! - USER-mode traps push PS then PC and load PC and the PS low byte from the vector.
+//!   A trap taken while in HALT mode leaves HALT mode first and pushes the saved CPC/CPS,
+//!   so the USER handler returns to the interrupted user program.
+//! - Service order at an instruction boundary: bus error, illegal JMP/JSR mode, reserved
+//!   instruction (these are taken at once, inside the failing instruction), then the T bit,
+//!   then the EVNT line, then device interrupts (VIRQ). Trap instructions (BPT, IOT, EMT,
+//!   TRAP, HALT, FIS) are taken at once as well, which gives the same order.
+//! - Only PS bit 7 masks EVNT and VIRQ; priority bits 5-6 do not.
+//! - A bus error raised before the next successful instruction fetch after another bus
+//!   error, or one raised while pushing a trap frame, is a double bus error: HALT vector 174.
+//! - RTT and STEP suppress the T-bit check before the next instruction.
+//!
+//! The run loop never polls devices per instruction. The CPU re-reads the bus's interrupt
+//! state only when something may have changed it: an access to the I/O page (160000 and
+//! up in USER space), a PS change, a trap, or the machine telling it ([`Cpu::notify`]).
+
+use crate::timing;
+
+/// PS bits.
+pub mod psw {
+    /// Carry.
+    pub const C: u16 = 0o1;
+    /// Overflow.
+    pub const V: u16 = 0o2;
+    /// Zero.
+    pub const Z: u16 = 0o4;
+    /// Negative.
+    pub const N: u16 = 0o10;
+    /// Trace trap.
+    pub const T: u16 = 0o20;
+    /// Bit 7: masks the EVNT line and device interrupts.
+    pub const MASK: u16 = 0o200;
+    /// HALT mode.
+    pub const HALT: u16 = 0o400;
+}
+
+/// No device answered the bus cycle (no RPLY).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("bus error: no reply at {addr:06o}")]
+pub struct BusError {
+    /// The address of the failed cycle.
+    pub addr: u16,
+}
+
+/// What the bus reports about pending interrupts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct IrqState {
+    /// The vector of the highest-priority device request (VIRQ), if any.
+    pub virq: Option<u16>,
+}
+
+/// Memory and devices, as seen by the CPU. `halt` selects the HALT-mode address space.
+/// `now` is the CPU clock at the access, for devices that keep time.
+/// Word addresses arrive with bit 0 already cleared (the VM2 ignores it).
+pub trait Bus {
+    /// Reads a word.
+    fn read_word(&mut self, addr: u16, halt: bool, now: u64) -> Result<u16, BusError>;
+    /// Reads a byte.
+    fn read_byte(&mut self, addr: u16, halt: bool, now: u64) -> Result<u8, BusError>;
+    /// Writes a word.
+    fn write_word(&mut self, addr: u16, value: u16, halt: bool, now: u64) -> Result<(), BusError>;
+    /// Writes a byte.
+    fn write_byte(&mut self, addr: u16, value: u8, halt: bool, now: u64) -> Result<(), BusError>;
+    /// The current device interrupt requests.
+    fn irq_state(&self) -> IrqState;
+    /// The CPU took the interrupt with this vector (interrupt acknowledge).
+    fn ack_irq(&mut self, vector: u16);
+    /// The RESET instruction (the INIT signal).
+    fn reset(&mut self, now: u64);
+    /// The start-up register, read by RSEL and for the HALT vector base.
+    fn sel(&self) -> u16;
+    /// The cycle of the next device event; the CPU ends its batch there.
+    fn next_event(&self) -> u64;
+}
+
+/// What the machine wants when the CPU is about to enter HALT mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HaltPolicy {
+    /// Enter HALT mode as the chip does (a monitor ROM handles it).
+    Enter,
+    /// Do not enter: stop the run and report [`Stop::HaltMode`].
+    Stop,
+}
+
+/// Why the CPU stopped running by itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// HALT-mode entry under [`HaltPolicy::Stop`]. `pc` is the PC that would have been saved
+    /// in CPC (after a HALT instruction, the address following it).
+    HaltMode {
+        /// HALT vector (170 HALT instruction, 010 FIS, 004 bus error in HALT mode, 174
+        /// double bus error, 000 power-up).
+        vector: u16,
+        /// The PC at entry.
+        pc: u16,
+    },
+    /// A bus error while reading a HALT-mode vector: nothing can handle it.
+    DeadHaltVector {
+        /// The vector address that gave no reply.
+        addr: u16,
+    },
+}
+
+impl Stop {
+    /// A one-line description.
+    pub fn describe(&self) -> String {
+        match *self {
+            Stop::HaltMode { vector, pc } => {
+                let why = match vector {
+                    0o170 => "HALT instruction",
+                    0o010 => "FIS instruction",
+                    0o004 => "bus error in HALT mode",
+                    0o174 => "double bus error",
+                    0o000 => "power-up",
+                    0o274 => "interrupt error",
+                    _ => "HALT-mode entry",
+                };
+                format!("{why} (HALT vector {vector:03o}) at PC={pc:06o}")
+            }
+            Stop::DeadHaltVector { addr } => {
+                format!("bus error reading HALT-mode vector at {addr:06o}: no ROM answers")
+            }
+        }
+    }
+}
+
+/// Why an instruction did not complete.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Fault {
+    /// No reply on the bus.
+    Bus,
+    /// Reserved instruction, or a HALT-mode instruction in USER mode: trap 10.
+    Reserved,
+    /// JMP/JSR with a register destination: trap 4.
+    Illegal,
+}
+
+impl From<BusError> for Fault {
+    fn from(_: BusError) -> Self {
+        Fault::Bus
+    }
+}
+
+/// The K1801VM2 processor state.
+#[derive(Debug, Clone)]
+pub struct Cpu {
+    /// R0-R7 (R6 = SP, R7 = PC).
+    pub r: [u16; 8],
+    /// Processor status, nine bits (bit 8 = HALT mode).
+    pub ps: u16,
+    /// CPC: the PC saved at HALT-mode entry.
+    pub cpc: u16,
+    /// CPS: the PS saved at HALT-mode entry.
+    pub cps: u16,
+    /// CPU clock periods since power-up.
+    pub cycles: u64,
+    /// Instructions executed.
+    pub instructions: u64,
+    /// What to do on HALT-mode entry.
+    pub halt_policy: HaltPolicy,
+    /// Set when the run stopped by itself; cleared by the caller.
+    pub stop: Option<Stop>,
+    /// In WAIT: no instructions until an interrupt.
+    pub waiting: bool,
+    /// EVNT request latch (the 50 Hz line clock); cleared when taken or by RESET.
+    pub evnt: bool,
+    /// Re-evaluate traps and interrupts before the next instruction.
+    attention: bool,
+    /// A bus-error trap was taken and no instruction has been fetched since.
+    bus_error_pending: bool,
+    /// Skip the T-bit check once (after RTT and STEP).
+    skip_trace: bool,
+    pub(crate) table: &'static [crate::Op; 0o200000],
+}
+
+impl Default for Cpu {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Cpu {
+    /// A CPU in USER mode with everything zero.
+    pub fn new() -> Self {
+        Cpu {
+            r: [0; 8],
+            ps: 0,
+            cpc: 0,
+            cps: 0,
+            cycles: 0,
+            instructions: 0,
+            halt_policy: HaltPolicy::Enter,
+            stop: None,
+            waiting: false,
+            evnt: false,
+            attention: true,
+            bus_error_pending: false,
+            skip_trace: false,
+            table: crate::decode::table(),
+        }
+    }
+
+    /// The PC.
+    #[inline(always)]
+    pub fn pc(&self) -> u16 {
+        self.r[7]
+    }
+
+    /// True in HALT mode.
+    #[inline(always)]
+    pub fn halt_mode(&self) -> bool {
+        self.ps & psw::HALT != 0
+    }
+
+    /// Sets the whole PS (nine bits).
+    #[inline]
+    pub fn set_ps(&mut self, ps: u16) {
+        self.ps = ps & 0o777;
+        self.attention = true;
+    }
+
+    /// Tells the CPU that interrupt lines or device timing may have changed.
+    #[inline]
+    pub fn notify(&mut self) {
+        self.attention = true;
+    }
+
+    /// Raises the EVNT line (50 Hz clock tick).
+    pub fn raise_evnt(&mut self) {
+        self.evnt = true;
+        self.attention = true;
+    }
+
+    /// Power-up: enter HALT mode through vector 000 (hardware.md §2.2).
+    pub fn power_up<B: Bus>(&mut self, bus: &mut B) {
+        self.waiting = false;
+        self.evnt = false;
+        self.enter_halt(bus, 0o000);
+    }
+
+    /// Starts in USER mode at `pc` with `ps`, as if a monitor had done START.
+    pub fn start_user(&mut self, pc: u16, ps: u16) {
+        self.r[7] = pc & !1;
+        self.set_ps(ps & 0o377);
+        self.waiting = false;
+    }
+
+    /// Runs until `cycles >= limit`, the bus's next event, or a [`Stop`].
+    pub fn run<B: Bus>(&mut self, bus: &mut B, limit: u64) {
+        let mut limit = limit;
+        loop {
+            if self.attention {
+                limit = limit.min(bus.next_event());
+                self.service(bus);
+                if self.stop.is_some() {
+                    return;
+                }
+            }
+            if self.cycles >= limit {
+                return;
+            }
+            if self.waiting {
+                // Nothing happens until an event: jump to it.
+                self.cycles = limit;
+                return;
+            }
+            self.step_instruction(bus);
+        }
+    }
+
+    /// Executes exactly one instruction (or one trap/interrupt entry), for the debugger
+    /// and the tracer. Returns false if the CPU is waiting or stopped.
+    pub fn step<B: Bus>(&mut self, bus: &mut B) -> bool {
+        if self.attention {
+            let before = self.cycles;
+            self.service(bus);
+            if self.stop.is_some() {
+                return false;
+            }
+            if self.cycles != before {
+                return true;
+            }
+        }
+        if self.waiting {
+            return false;
+        }
+        self.step_instruction(bus);
+        true
+    }
+
+    /// True if [`Cpu::step`] would take a trap or an interrupt before the next
+    /// instruction (used by tracers to label the step).
+    pub fn attention(&self) -> bool {
+        self.attention
+    }
+
+    #[inline(always)]
+    fn step_instruction<B: Bus>(&mut self, bus: &mut B) {
+        let pc = self.r[7];
+        let halt = self.halt_mode();
+        let word = match bus.read_word(pc & !1, halt, self.cycles) {
+            Ok(w) => w,
+            Err(_) => {
+                self.fault(bus, Fault::Bus);
+                return;
+            }
+        };
+        if pc >= 0o160000 && !halt {
+            self.attention = true;
+        }
+        self.r[7] = pc.wrapping_add(2);
+        self.bus_error_pending = false;
+        self.instructions += 1;
+        if let Err(f) = self.execute(bus, word) {
+            self.fault(bus, f);
+        }
+    }
+
+    /// Traps and interrupts at an instruction boundary.
+    fn service<B: Bus>(&mut self, bus: &mut B) {
+        self.attention = false;
+        if self.skip_trace {
+            self.skip_trace = false;
+            // The T bit is checked again before the instruction after next.
+            self.attention = true;
+            return;
+        }
+        if self.ps & psw::T != 0 && !self.waiting {
+            self.cycles += timing::cost(timing::EMT) as u64;
+            self.user_trap(bus, 0o14);
+            return;
+        }
+        if self.ps & psw::MASK != 0 {
+            return;
+        }
+        if self.evnt {
+            self.evnt = false;
+            self.waiting = false;
+            self.cycles += timing::cost(timing::EMT) as u64;
+            self.user_trap(bus, 0o100);
+            return;
+        }
+        if let Some(vector) = bus.irq_state().virq {
+            bus.ack_irq(vector);
+            self.waiting = false;
+            self.cycles += timing::cost(timing::EMT) as u64;
+            self.user_trap(bus, vector);
+        }
+    }
+
+    /// Handles a fault raised inside an instruction.
+    pub(crate) fn fault<B: Bus>(&mut self, bus: &mut B, f: Fault) {
+        self.cycles += timing::cost(timing::EMT) as u64;
+        match f {
+            Fault::Bus => {
+                if self.bus_error_pending {
+                    self.enter_halt(bus, 0o174);
+                } else {
+                    self.bus_error_pending = true;
+                    if self.halt_mode() {
+                        self.enter_halt(bus, 0o004);
+                    } else {
+                        self.user_trap(bus, 0o004);
+                    }
+                }
+            }
+            Fault::Illegal => self.user_trap(bus, 0o004),
+            Fault::Reserved => self.user_trap(bus, 0o010),
+        }
+    }
+
+    /// A USER-mode trap through `vector`: push PS and PC, load PC and the PS low byte.
+    pub(crate) fn user_trap<B: Bus>(&mut self, bus: &mut B, vector: u16) {
+        let (old_pc, old_ps) = if self.halt_mode() {
+            (self.cpc, self.cps)
+        } else {
+            (self.r[7], self.ps)
+        };
+        self.ps &= !psw::HALT;
+        self.attention = true;
+        let now = self.cycles;
+        let result = (|| -> Result<(), BusError> {
+            let sp = self.r[6].wrapping_sub(2);
+            self.r[6] = sp;
+            bus.write_word(sp, old_ps, false, now)?;
+            let sp = sp.wrapping_sub(2);
+            self.r[6] = sp;
+            bus.write_word(sp, old_pc, false, now)?;
+            let pc = bus.read_word(vector, false, now)?;
+            let ps = bus.read_word(vector + 2, false, now)?;
+            self.r[7] = pc;
+            self.ps = ps & 0o377;
+            Ok(())
+        })();
+        if result.is_err() {
+            self.enter_halt(bus, 0o174);
+        }
+    }
+
+    /// Enters HALT mode through `vector`, or stops if the policy says so.
+    pub(crate) fn enter_halt<B: Bus>(&mut self, bus: &mut B, vector: u16) {
+        if self.halt_policy == HaltPolicy::Stop {
+            self.stop = Some(Stop::HaltMode {
+                vector,
+                pc: self.r[7],
+            });
+            return;
+        }
+        if !self.halt_mode() {
+            self.cpc = self.r[7];
+            self.cps = self.ps;
+        }
+        self.waiting = false;
+        self.attention = true;
+        let addr = (bus.sel() & 0o177400) | vector;
+        let now = self.cycles;
+        let pc = bus.read_word(addr, true, now);
+        let ps = bus.read_word(addr + 2, true, now);
+        match (pc, ps) {
+            (Ok(pc), Ok(ps)) => {
+                self.r[7] = pc;
+                self.ps = ps & 0o777;
+            }
+            _ => self.stop = Some(Stop::DeadHaltVector { addr }),
+        }
+    }
+
+    pub(crate) fn set_skip_trace(&mut self) {
+        self.skip_trace = true;
+        self.attention = true;
+    }
+
+    #[inline(always)]
+    pub(crate) fn flag_io(&mut self, addr: u16) {
+        if addr >= 0o160000 && !self.halt_mode() {
+            self.attention = true;
+        }
+    }
+}

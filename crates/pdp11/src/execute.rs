@@ -1,0 +1,853 @@
+//! Instruction semantics. One `match` on the decoded [`Op`]; operand fields come from the
+//! instruction word.
+//!
+//! VM2 specifics (hardware.md §1.1, after UKNCBTL):
+//! - word accesses ignore address bit 0;
+//! - the source operand is fully evaluated (address and value) before the destination
+//!   address, so `MOV R0,(R0)+` stores the old R0, and `MOV PC,X(R)` stores the address
+//!   of the index word;
+//! - byte writes to memory read the byte first (MOVB, CLRB, MFPS and the read-modify-write
+//!   byte ops); word MOV, CLR and SXT write without reading;
+//! - MOVB to a register sign-extends; MFPS to a register sign-extends;
+//! - MTPS in USER mode cannot change T; in HALT mode it loads the whole low byte;
+//! - JMP/JSR with a register destination trap to 4;
+//! - RTI/RTT load all nine PS bits when the popped PC is 160000 or above, else the low
+//!   byte; RTT suppresses the T-bit trap for one instruction;
+//! - DIV by zero sets V and C and clears N and Z; quotient overflow sets V; in both cases
+//!   the registers are unchanged.
+
+use crate::cpu::{Bus, Cpu, Fault, psw};
+use crate::decode::Op;
+use crate::timing::{self, cost};
+
+/// An operand location: a register or a memory address.
+#[derive(Clone, Copy)]
+enum Loc {
+    Reg(usize),
+    Mem(u16),
+}
+
+type R<T> = Result<T, Fault>;
+
+#[inline(always)]
+fn nz16(v: u16) -> u16 {
+    (if v & 0x8000 != 0 { psw::N } else { 0 }) | (if v == 0 { psw::Z } else { 0 })
+}
+
+#[inline(always)]
+fn nz8(v: u8) -> u16 {
+    (if v & 0x80 != 0 { psw::N } else { 0 }) | (if v == 0 { psw::Z } else { 0 })
+}
+
+impl Cpu {
+    #[inline(always)]
+    fn rd_w<B: Bus>(&mut self, bus: &mut B, addr: u16) -> R<u16> {
+        self.flag_io(addr);
+        Ok(bus.read_word(addr & !1, self.halt_mode(), self.cycles)?)
+    }
+
+    #[inline(always)]
+    fn wr_w<B: Bus>(&mut self, bus: &mut B, addr: u16, v: u16) -> R<()> {
+        self.flag_io(addr);
+        Ok(bus.write_word(addr & !1, v, self.halt_mode(), self.cycles)?)
+    }
+
+    #[inline(always)]
+    fn rd_b<B: Bus>(&mut self, bus: &mut B, addr: u16) -> R<u8> {
+        self.flag_io(addr);
+        Ok(bus.read_byte(addr, self.halt_mode(), self.cycles)?)
+    }
+
+    #[inline(always)]
+    fn wr_b<B: Bus>(&mut self, bus: &mut B, addr: u16, v: u8) -> R<()> {
+        self.flag_io(addr);
+        Ok(bus.write_byte(addr, v, self.halt_mode(), self.cycles)?)
+    }
+
+    #[inline(always)]
+    fn fetch<B: Bus>(&mut self, bus: &mut B) -> R<u16> {
+        let pc = self.r[7];
+        let w = self.rd_w(bus, pc)?;
+        self.r[7] = pc.wrapping_add(2);
+        Ok(w)
+    }
+
+    /// Effective address for modes 1-7. `step` is 1 for byte operands on R0-R5.
+    #[inline(always)]
+    fn ea<B: Bus>(&mut self, bus: &mut B, mode: u16, r: usize, step: u16) -> R<u16> {
+        Ok(match mode {
+            1 => self.r[r],
+            2 => {
+                let a = self.r[r];
+                self.r[r] = a.wrapping_add(step);
+                a
+            }
+            3 => {
+                let a = self.r[r];
+                self.r[r] = a.wrapping_add(2);
+                self.rd_w(bus, a)?
+            }
+            4 => {
+                let a = self.r[r].wrapping_sub(step);
+                self.r[r] = a;
+                a
+            }
+            5 => {
+                let a = self.r[r].wrapping_sub(2);
+                self.r[r] = a;
+                self.rd_w(bus, a)?
+            }
+            6 => {
+                let x = self.fetch(bus)?;
+                self.r[r].wrapping_add(x)
+            }
+            _ => {
+                let x = self.fetch(bus)?;
+                let a = self.r[r].wrapping_add(x);
+                self.rd_w(bus, a)?
+            }
+        })
+    }
+
+    #[inline(always)]
+    fn loc_w<B: Bus>(&mut self, bus: &mut B, mode: u16, r: usize) -> R<Loc> {
+        if mode == 0 {
+            Ok(Loc::Reg(r))
+        } else {
+            Ok(Loc::Mem(self.ea(bus, mode, r, 2)?))
+        }
+    }
+
+    #[inline(always)]
+    fn loc_b<B: Bus>(&mut self, bus: &mut B, mode: u16, r: usize) -> R<Loc> {
+        if mode == 0 {
+            Ok(Loc::Reg(r))
+        } else {
+            let step = if r < 6 { 1 } else { 2 };
+            Ok(Loc::Mem(self.ea(bus, mode, r, step)?))
+        }
+    }
+
+    #[inline(always)]
+    fn get_w<B: Bus>(&mut self, bus: &mut B, l: Loc) -> R<u16> {
+        match l {
+            Loc::Reg(r) => Ok(self.r[r]),
+            Loc::Mem(a) => self.rd_w(bus, a),
+        }
+    }
+
+    #[inline(always)]
+    fn put_w<B: Bus>(&mut self, bus: &mut B, l: Loc, v: u16) -> R<()> {
+        match l {
+            Loc::Reg(r) => {
+                self.r[r] = v;
+                Ok(())
+            }
+            Loc::Mem(a) => self.wr_w(bus, a, v),
+        }
+    }
+
+    #[inline(always)]
+    fn get_b<B: Bus>(&mut self, bus: &mut B, l: Loc) -> R<u8> {
+        match l {
+            Loc::Reg(r) => Ok(self.r[r] as u8),
+            Loc::Mem(a) => self.rd_b(bus, a),
+        }
+    }
+
+    /// Stores a byte into the low half of a register or into memory.
+    #[inline(always)]
+    fn put_b<B: Bus>(&mut self, bus: &mut B, l: Loc, v: u8) -> R<()> {
+        match l {
+            Loc::Reg(r) => {
+                self.r[r] = (self.r[r] & 0xff00) | v as u16;
+                Ok(())
+            }
+            Loc::Mem(a) => self.wr_b(bus, a, v),
+        }
+    }
+
+    /// A byte write that first reads the byte, as the VM2 does for MOVB, CLRB and MFPS.
+    #[inline(always)]
+    fn put_b_rmw<B: Bus>(&mut self, bus: &mut B, l: Loc, v: u8) -> R<()> {
+        if let Loc::Mem(a) = l {
+            self.rd_b(bus, a)?;
+        }
+        self.put_b(bus, l, v)
+    }
+
+    #[inline(always)]
+    fn flags(&mut self, mask_keep: u16, set: u16) {
+        self.ps = (self.ps & (mask_keep | !0o17)) | set;
+    }
+
+    #[inline(always)]
+    fn charge(&mut self, t: u16) {
+        self.cycles += cost(t) as u64;
+    }
+
+    #[inline(always)]
+    fn branch(&mut self, word: u16, cond: bool) {
+        if cond {
+            let off = (word as u8 as i8 as i16 as u16).wrapping_mul(2);
+            self.r[7] = self.r[7].wrapping_add(off);
+            self.charge(timing::BRANCH_TAKEN);
+        } else {
+            self.charge(timing::BRANCH_NOT_TAKEN);
+        }
+    }
+
+    fn pop<B: Bus>(&mut self, bus: &mut B) -> R<u16> {
+        let sp = self.r[6];
+        let v = self.rd_w(bus, sp)?;
+        self.r[6] = sp.wrapping_add(2);
+        Ok(v)
+    }
+
+    fn push<B: Bus>(&mut self, bus: &mut B, v: u16) -> R<()> {
+        let sp = self.r[6].wrapping_sub(2);
+        self.r[6] = sp;
+        self.wr_w(bus, sp, v)
+    }
+
+    /// RTI and RTT: pop PC, then PS with the VM2's loading rule.
+    fn return_from_interrupt<B: Bus>(&mut self, bus: &mut B) -> R<()> {
+        let pc = self.pop(bus)?;
+        self.r[7] = pc;
+        let ps = self.pop(bus)?;
+        if pc >= 0o160000 {
+            self.set_ps(ps);
+        } else {
+            self.set_ps((self.ps & 0o400) | (ps & 0o377));
+        }
+        self.charge(timing::RTI);
+        Ok(())
+    }
+
+    /// Executes one instruction word (PC already points past it).
+    #[inline(always)]
+    pub(crate) fn execute<B: Bus>(&mut self, bus: &mut B, w: u16) -> R<()> {
+        let op = self.table[w as usize];
+        let dm = (w >> 3) & 7;
+        let dr = (w & 7) as usize;
+        let sm = (w >> 9) & 7;
+        let sr = ((w >> 6) & 7) as usize;
+        match op {
+            // ---- double operand, word ----
+            Op::Mov => {
+                let s = if sm == 0 {
+                    self.r[sr]
+                } else {
+                    let a = self.ea(bus, sm, sr, 2)?;
+                    self.rd_w(bus, a)?
+                };
+                let d = self.loc_w(bus, dm, dr)?;
+                self.put_w(bus, d, s)?;
+                self.flags(psw::C, nz16(s));
+                self.charge(timing::MOV[sm as usize][dm as usize]);
+            }
+            Op::Cmp | Op::Bit => {
+                let sl = self.loc_w(bus, sm, sr)?;
+                let s = self.get_w(bus, sl)?;
+                let dl = self.loc_w(bus, dm, dr)?;
+                let d = self.get_w(bus, dl)?;
+                if op == Op::Cmp {
+                    let r = s.wrapping_sub(d);
+                    let v = if (s ^ d) & (s ^ r) & 0x8000 != 0 {
+                        psw::V
+                    } else {
+                        0
+                    };
+                    let c = if s < d { psw::C } else { 0 };
+                    self.flags(0, nz16(r) | v | c);
+                } else {
+                    self.flags(psw::C, nz16(s & d));
+                }
+                self.charge(timing::CMP[sm as usize][dm as usize]);
+            }
+            Op::Bic | Op::Bis | Op::Add | Op::Sub => {
+                let sl = self.loc_w(bus, sm, sr)?;
+                let s = self.get_w(bus, sl)?;
+                let dl = self.loc_w(bus, dm, dr)?;
+                let d = self.get_w(bus, dl)?;
+                let (r, f, keep, t) = match op {
+                    Op::Bic => (d & !s, 0, psw::C, timing::MOV),
+                    Op::Bis => (d | s, 0, psw::C, timing::MOV),
+                    Op::Add => {
+                        let r = d.wrapping_add(s);
+                        let v = if !(s ^ d) & (s ^ r) & 0x8000 != 0 {
+                            psw::V
+                        } else {
+                            0
+                        };
+                        let c = if (r as u32) < (d as u32 + s as u32) {
+                            psw::C
+                        } else {
+                            0
+                        };
+                        (r, v | c, 0, timing::MOVB)
+                    }
+                    _ => {
+                        let r = d.wrapping_sub(s);
+                        let v = if (s ^ d) & (d ^ r) & 0x8000 != 0 {
+                            psw::V
+                        } else {
+                            0
+                        };
+                        let c = if d < s { psw::C } else { 0 };
+                        (r, v | c, 0, timing::MOVB)
+                    }
+                };
+                self.put_w(bus, dl, r)?;
+                self.flags(keep, nz16(r) | f);
+                self.charge(t[sm as usize][dm as usize]);
+            }
+            // ---- double operand, byte ----
+            Op::Movb => {
+                let sl = self.loc_b(bus, sm, sr)?;
+                let s = self.get_b(bus, sl)?;
+                let dl = self.loc_b(bus, dm, dr)?;
+                match dl {
+                    Loc::Reg(r) => self.r[r] = s as i8 as i16 as u16,
+                    Loc::Mem(_) => self.put_b_rmw(bus, dl, s)?,
+                }
+                self.flags(psw::C, nz8(s));
+                self.charge(timing::MOVB[sm as usize][dm as usize]);
+            }
+            Op::Cmpb | Op::Bitb => {
+                let sl = self.loc_b(bus, sm, sr)?;
+                let s = self.get_b(bus, sl)?;
+                let dl = self.loc_b(bus, dm, dr)?;
+                let d = self.get_b(bus, dl)?;
+                if op == Op::Cmpb {
+                    let r = s.wrapping_sub(d);
+                    let v = if (s ^ d) & (s ^ r) & 0x80 != 0 {
+                        psw::V
+                    } else {
+                        0
+                    };
+                    let c = if s < d { psw::C } else { 0 };
+                    self.flags(0, nz8(r) | v | c);
+                } else {
+                    self.flags(psw::C, nz8(s & d));
+                }
+                self.charge(timing::CMP[sm as usize][dm as usize]);
+            }
+            Op::Bicb | Op::Bisb => {
+                let sl = self.loc_b(bus, sm, sr)?;
+                let s = self.get_b(bus, sl)?;
+                let dl = self.loc_b(bus, dm, dr)?;
+                let d = self.get_b(bus, dl)?;
+                let r = if op == Op::Bicb { d & !s } else { d | s };
+                self.put_b(bus, dl, r)?;
+                self.flags(psw::C, nz8(r));
+                self.charge(timing::MOVB[sm as usize][dm as usize]);
+            }
+            // ---- single operand, word ----
+            Op::Clr => {
+                let l = self.loc_w(bus, dm, dr)?;
+                self.put_w(bus, l, 0)?;
+                self.flags(0, psw::Z);
+                self.charge(timing::CLR[dm as usize]);
+            }
+            Op::Tst => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let d = self.get_w(bus, l)?;
+                self.flags(0, nz16(d));
+                self.charge(timing::TST[dm as usize]);
+            }
+            Op::Com
+            | Op::Inc
+            | Op::Dec
+            | Op::Neg
+            | Op::Adc
+            | Op::Sbc
+            | Op::Ror
+            | Op::Rol
+            | Op::Asr
+            | Op::Asl => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let d = self.get_w(bus, l)?;
+                let c_in = self.ps & psw::C;
+                let (r, vc) = single_word(op, d, c_in);
+                self.put_w(bus, l, r)?;
+                self.flags(0, nz16(r) | vc);
+                self.charge(timing::CLR[dm as usize]);
+            }
+            Op::Swab => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let d = self.get_w(bus, l)?;
+                let r = d.rotate_left(8);
+                self.put_w(bus, l, r)?;
+                self.flags(0, nz8(r as u8));
+                self.charge(timing::MOV[dm as usize][dm as usize]);
+            }
+            Op::Sxt => {
+                let n = self.ps & psw::N != 0;
+                let l = self.loc_w(bus, dm, dr)?;
+                self.put_w(bus, l, if n { 0xffff } else { 0 })?;
+                self.flags(psw::N | psw::C, if n { 0 } else { psw::Z });
+                self.charge(timing::CLR[dm as usize]);
+            }
+            // ---- single operand, byte ----
+            Op::Clrb => {
+                let l = self.loc_b(bus, dm, dr)?;
+                self.put_b_rmw(bus, l, 0)?;
+                self.flags(0, psw::Z);
+                self.charge(timing::CLR[dm as usize]);
+            }
+            Op::Tstb => {
+                let l = self.loc_b(bus, dm, dr)?;
+                let d = self.get_b(bus, l)?;
+                self.flags(0, nz8(d));
+                self.charge(timing::TST[dm as usize]);
+            }
+            Op::Comb
+            | Op::Incb
+            | Op::Decb
+            | Op::Negb
+            | Op::Adcb
+            | Op::Sbcb
+            | Op::Rorb
+            | Op::Rolb
+            | Op::Asrb
+            | Op::Aslb => {
+                let l = self.loc_b(bus, dm, dr)?;
+                let d = self.get_b(bus, l)?;
+                let c_in = self.ps & psw::C;
+                let (r, vc) = single_byte(op, d, c_in);
+                self.put_b(bus, l, r)?;
+                self.flags(0, nz8(r) | vc);
+                self.charge(timing::CLR[dm as usize]);
+            }
+            Op::Mtps => {
+                let l = self.loc_b(bus, dm, dr)?;
+                let s = self.get_b(bus, l)? as u16;
+                let ps = if self.halt_mode() {
+                    (self.ps & 0o400) | s
+                } else {
+                    (self.ps & (0o400 | psw::T)) | (s & !psw::T)
+                };
+                self.set_ps(ps);
+                self.charge(timing::MTPS[dm as usize]);
+            }
+            Op::Mfps => {
+                let v = self.ps as u8;
+                let l = self.loc_b(bus, dm, dr)?;
+                match l {
+                    Loc::Reg(r) => self.r[r] = v as i8 as i16 as u16,
+                    Loc::Mem(_) => self.put_b_rmw(bus, l, v)?,
+                }
+                self.flags(psw::C, nz8(v));
+                self.charge(timing::CLR[dm as usize]);
+            }
+            // ---- EIS ----
+            Op::Mul => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let s = self.get_w(bus, l)? as i16 as i32;
+                let p = (self.r[sr] as i16 as i32) * s;
+                self.r[sr] = (p >> 16) as u16;
+                self.r[sr | 1] = p as u16;
+                let c = if p != p as i16 as i32 { psw::C } else { 0 };
+                let n = if p < 0 { psw::N } else { 0 };
+                let z = if p == 0 { psw::Z } else { 0 };
+                self.flags(0, n | z | c);
+                self.charge(timing::MUL[dm as usize]);
+            }
+            Op::Div => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let s = self.get_w(bus, l)? as i16 as i32;
+                let dividend = (((self.r[sr] as u32) << 16) | self.r[sr | 1] as u32) as i32;
+                self.charge(timing::DIV[dm as usize]);
+                if s == 0 {
+                    self.flags(0, psw::V | psw::C);
+                } else if dividend == i32::MIN && s == -1 {
+                    self.flags(0, psw::V);
+                } else {
+                    let q = dividend / s;
+                    let rem = dividend % s;
+                    if q != q as i16 as i32 {
+                        self.flags(0, psw::V);
+                    } else {
+                        self.r[sr | 1] = rem as u16;
+                        self.r[sr] = q as u16;
+                        self.flags(0, nz16(q as u16));
+                    }
+                }
+            }
+            Op::Ash => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let n = self.get_w(bus, l)? & 0o77;
+                let v = self.r[sr];
+                let (r, c, ov, shifts) = ash16(v, n);
+                self.r[sr] = r;
+                self.flags(0, nz16(r) | c | ov);
+                self.cycles += (shifts * timing::PER_SHIFT) as u64;
+                self.charge(timing::ASH[dm as usize]);
+            }
+            Op::Ashc => {
+                let l = self.loc_w(bus, dm, dr)?;
+                let n = self.get_w(bus, l)? & 0o77;
+                let v = ((self.r[sr] as u32) << 16) | self.r[sr | 1] as u32;
+                let (r, c, ov, shifts) = ash32(v, n);
+                self.r[sr] = (r >> 16) as u16;
+                self.r[sr | 1] = r as u16;
+                let n_f = if r & 0x8000_0000 != 0 { psw::N } else { 0 };
+                let z_f = if r == 0 { psw::Z } else { 0 };
+                self.flags(0, n_f | z_f | c | ov);
+                self.cycles += (shifts * timing::PER_SHIFT) as u64;
+                self.charge(timing::ASHC[dm as usize]);
+            }
+            Op::Xor => {
+                let s = self.r[sr];
+                let l = self.loc_w(bus, dm, dr)?;
+                let d = self.get_w(bus, l)?;
+                let r = d ^ s;
+                self.put_w(bus, l, r)?;
+                self.flags(psw::C, nz16(r));
+                self.charge(timing::XOR[dm as usize]);
+            }
+            Op::Sob => {
+                let v = self.r[sr].wrapping_sub(1);
+                self.r[sr] = v;
+                if v != 0 {
+                    self.r[7] = self.r[7].wrapping_sub((w & 0o77) * 2);
+                    self.charge(timing::SOB_LOOP);
+                } else {
+                    self.charge(timing::SOB_EXIT);
+                }
+            }
+            Op::Fis => {
+                self.charge(timing::BARE);
+                if bus.sel() & 0o200 != 0 {
+                    return Err(Fault::Reserved);
+                }
+                self.charge(timing::EMT);
+                self.enter_halt(bus, 0o010);
+            }
+            // ---- branches ----
+            Op::Br => self.branch(w, true),
+            Op::Bne => self.branch(w, self.ps & psw::Z == 0),
+            Op::Beq => self.branch(w, self.ps & psw::Z != 0),
+            Op::Bpl => self.branch(w, self.ps & psw::N == 0),
+            Op::Bmi => self.branch(w, self.ps & psw::N != 0),
+            Op::Bvc => self.branch(w, self.ps & psw::V == 0),
+            Op::Bvs => self.branch(w, self.ps & psw::V != 0),
+            Op::Bcc => self.branch(w, self.ps & psw::C == 0),
+            Op::Bcs => self.branch(w, self.ps & psw::C != 0),
+            Op::Bge | Op::Blt | Op::Bgt | Op::Ble => {
+                let n = self.ps & psw::N != 0;
+                let v = self.ps & psw::V != 0;
+                let z = self.ps & psw::Z != 0;
+                let c = match op {
+                    Op::Bge => n == v,
+                    Op::Blt => n != v,
+                    Op::Bgt => !z && n == v,
+                    _ => z || n != v,
+                };
+                self.branch(w, c);
+            }
+            Op::Bhi => self.branch(w, self.ps & (psw::C | psw::Z) == 0),
+            Op::Blos => self.branch(w, self.ps & (psw::C | psw::Z) != 0),
+            // ---- control ----
+            Op::Jmp => {
+                if dm == 0 {
+                    return Err(Fault::Illegal);
+                }
+                let a = self.ea(bus, dm, dr, 2)?;
+                self.r[7] = a;
+                self.charge(timing::JMP[dm as usize]);
+            }
+            Op::Jsr => {
+                if dm == 0 {
+                    return Err(Fault::Illegal);
+                }
+                let a = self.ea(bus, dm, dr, 2)?;
+                let v = self.r[sr];
+                self.push(bus, v)?;
+                self.r[sr] = self.r[7];
+                self.r[7] = a;
+                self.charge(timing::JSR[dm as usize]);
+            }
+            Op::Rts => {
+                self.r[7] = self.r[dr];
+                let v = self.pop(bus)?;
+                self.r[dr] = v;
+                self.charge(timing::RTS);
+            }
+            Op::Mark => {
+                self.r[6] = self.r[7].wrapping_add((w & 0o77) * 2);
+                self.r[7] = self.r[5];
+                let v = self.pop(bus)?;
+                self.r[5] = v;
+                self.charge(timing::MARK);
+            }
+            Op::Emt | Op::Trap | Op::Iot | Op::Bpt => {
+                let (vector, t) = match op {
+                    Op::Emt => (0o30, timing::EMT),
+                    Op::Trap => (0o34, timing::EMT),
+                    Op::Iot => (0o20, timing::EMT),
+                    _ => (0o14, timing::BPT),
+                };
+                self.charge(t);
+                self.user_trap(bus, vector);
+            }
+            Op::Halt => {
+                self.charge(timing::EMT);
+                self.enter_halt(bus, 0o170);
+            }
+            Op::Wait => {
+                self.charge(timing::BARE);
+                self.waiting = true;
+                self.notify();
+            }
+            Op::Rti => self.return_from_interrupt(bus)?,
+            Op::Rtt => {
+                self.return_from_interrupt(bus)?;
+                self.set_skip_trace();
+            }
+            Op::Reset => {
+                self.charge(timing::RESET);
+                self.evnt = false;
+                bus.reset(self.cycles);
+                self.notify();
+            }
+            Op::Ccc => {
+                let bits = w & 0o17;
+                if w & 0o20 != 0 {
+                    self.ps |= bits;
+                } else {
+                    self.ps &= !bits;
+                }
+                self.charge(timing::NOP);
+            }
+            // ---- HALT mode only ----
+            Op::Start | Op::Step => {
+                if !self.halt_mode() {
+                    return Err(Fault::Reserved);
+                }
+                self.r[7] = self.cpc;
+                self.set_ps(self.cps);
+                self.charge(timing::BARE);
+                if op == Op::Step {
+                    self.set_skip_trace();
+                }
+            }
+            Op::Rsel => {
+                if !self.halt_mode() {
+                    return Err(Fault::Reserved);
+                }
+                self.r[0] = bus.sel();
+                self.charge(timing::BARE);
+            }
+            Op::Mfus => {
+                if !self.halt_mode() {
+                    return Err(Fault::Reserved);
+                }
+                let a = self.r[5];
+                let v = bus.read_word(a & !1, false, self.cycles)?;
+                self.r[5] = a.wrapping_add(2);
+                self.r[0] = v;
+                self.notify();
+                self.charge(timing::MFUS);
+            }
+            Op::Mtus => {
+                if !self.halt_mode() {
+                    return Err(Fault::Reserved);
+                }
+                let a = self.r[5].wrapping_sub(2);
+                self.r[5] = a;
+                bus.write_word(a & !1, self.r[0], false, self.cycles)?;
+                self.notify();
+                self.charge(timing::MFUS);
+            }
+            Op::Rcpc | Op::Rcps | Op::Wcpc | Op::Wcps => {
+                if !self.halt_mode() {
+                    return Err(Fault::Reserved);
+                }
+                match op {
+                    Op::Rcpc => self.r[0] = self.cpc,
+                    Op::Rcps => self.r[0] = self.cps,
+                    Op::Wcpc => self.cpc = self.r[0],
+                    _ => self.cps = self.r[0] & 0o777,
+                }
+                self.charge(timing::NOP);
+            }
+            Op::Op30 => {
+                if !self.halt_mode() {
+                    return Err(Fault::Reserved);
+                }
+                self.op30();
+                self.charge(timing::BARE);
+            }
+            Op::Reserved => {
+                self.charge(timing::BARE);
+                return Err(Fault::Reserved);
+            }
+        }
+        Ok(())
+    }
+
+    /// HALT-mode instruction 000030, as UKNCBTL describes it: clear R0, then until bit 7
+    /// of R0 or R2 is set, shift R1 left, shift C into the low byte of R2 (sign-extending
+    /// it) and into R3, and count in R0. Flags: Z from R0, N V C cleared.
+    fn op30(&mut self) {
+        self.r[0] = 0;
+        let c = self.ps & psw::C;
+        while self.r[0] & 0o200 == 0 && self.r[2] & 0o200 == 0 {
+            self.r[1] <<= 1;
+            let low = ((self.r[2] as u8 as u16) << 1) | c;
+            self.r[2] = if low & 0o200 != 0 { 0xff00 } else { 0 } | (low & 0xff);
+            self.r[3] = (self.r[3] << 1) | c;
+            self.r[0] += 1;
+        }
+        self.flags(0, if self.r[0] == 0 { psw::Z } else { 0 });
+    }
+}
+
+/// Result and V/C bits of the read-modify-write single-operand word instructions.
+#[inline(always)]
+fn single_word(op: Op, d: u16, c_in: u16) -> (u16, u16) {
+    match op {
+        Op::Com => (!d, psw::C),
+        Op::Inc => {
+            let r = d.wrapping_add(1);
+            (r, if r == 0x8000 { psw::V } else { 0 } | c_in)
+        }
+        Op::Dec => {
+            let r = d.wrapping_sub(1);
+            (r, if r == 0x7fff { psw::V } else { 0 } | c_in)
+        }
+        Op::Neg => {
+            let r = d.wrapping_neg();
+            (
+                r,
+                if r == 0x8000 { psw::V } else { 0 } | if r != 0 { psw::C } else { 0 },
+            )
+        }
+        Op::Adc => {
+            let r = d.wrapping_add(c_in);
+            let v = if d == 0x7fff && c_in != 0 { psw::V } else { 0 };
+            let c = if d == 0xffff && c_in != 0 { psw::C } else { 0 };
+            (r, v | c)
+        }
+        Op::Sbc => {
+            let r = d.wrapping_sub(c_in);
+            let v = if d == 0x8000 && c_in != 0 { psw::V } else { 0 };
+            let c = if d == 0 && c_in != 0 { psw::C } else { 0 };
+            (r, v | c)
+        }
+        Op::Ror => shift_vc16((d >> 1) | (c_in << 15), d & 1),
+        Op::Rol => shift_vc16((d << 1) | c_in, d >> 15),
+        Op::Asr => shift_vc16((d >> 1) | (d & 0x8000), d & 1),
+        _ => shift_vc16(d << 1, d >> 15),
+    }
+}
+
+#[inline(always)]
+fn shift_vc16(r: u16, c: u16) -> (u16, u16) {
+    let n = r >> 15;
+    (r, if n ^ c != 0 { psw::V } else { 0 } | c)
+}
+
+#[inline(always)]
+fn single_byte(op: Op, d: u8, c_in: u16) -> (u8, u16) {
+    let c8 = c_in as u8;
+    match op {
+        Op::Comb => (!d, psw::C),
+        Op::Incb => {
+            let r = d.wrapping_add(1);
+            (r, if r == 0x80 { psw::V } else { 0 } | c_in)
+        }
+        Op::Decb => {
+            let r = d.wrapping_sub(1);
+            (r, if r == 0x7f { psw::V } else { 0 } | c_in)
+        }
+        Op::Negb => {
+            let r = d.wrapping_neg();
+            (
+                r,
+                if r == 0x80 { psw::V } else { 0 } | if r != 0 { psw::C } else { 0 },
+            )
+        }
+        Op::Adcb => {
+            let r = d.wrapping_add(c8);
+            let v = if d == 0x7f && c8 != 0 { psw::V } else { 0 };
+            let c = if d == 0xff && c8 != 0 { psw::C } else { 0 };
+            (r, v | c)
+        }
+        Op::Sbcb => {
+            let r = d.wrapping_sub(c8);
+            let v = if d == 0x80 && c8 != 0 { psw::V } else { 0 };
+            let c = if d == 0 && c8 != 0 { psw::C } else { 0 };
+            (r, v | c)
+        }
+        Op::Rorb => shift_vc8((d >> 1) | (c8 << 7), (d & 1) as u16),
+        Op::Rolb => shift_vc8((d << 1) | c8, (d >> 7) as u16),
+        Op::Asrb => shift_vc8((d >> 1) | (d & 0x80), (d & 1) as u16),
+        _ => shift_vc8(d << 1, (d >> 7) as u16),
+    }
+}
+
+#[inline(always)]
+fn shift_vc8(r: u8, c: u16) -> (u8, u16) {
+    let n = (r >> 7) as u16;
+    (r, if n ^ c != 0 { psw::V } else { 0 } | c)
+}
+
+/// ASH: shift a word by a signed 6-bit count. Returns result, C, V, bits shifted.
+/// C is the last bit shifted out; V is set if the sign changed at any step.
+pub(crate) fn ash16(v: u16, n: u16) -> (u16, u16, u16, u16) {
+    let count = if n & 0o40 != 0 {
+        n as i16 - 0o100
+    } else {
+        n as i16
+    };
+    let mut r = v;
+    let mut c = 0;
+    let mut ov = 0;
+    if count > 0 {
+        for _ in 0..count {
+            c = r >> 15;
+            let nr = r << 1;
+            if (nr ^ r) & 0x8000 != 0 {
+                ov = psw::V;
+            }
+            r = nr;
+        }
+    } else if count < 0 {
+        for _ in 0..(-count) {
+            c = r & 1;
+            r = ((r as i16) >> 1) as u16;
+        }
+    }
+    (r, c, ov, count.unsigned_abs())
+}
+
+/// ASHC: the same on the 32-bit pair.
+pub(crate) fn ash32(v: u32, n: u16) -> (u32, u16, u16, u16) {
+    let count = if n & 0o40 != 0 {
+        n as i16 - 0o100
+    } else {
+        n as i16
+    };
+    let mut r = v;
+    let mut c = 0;
+    let mut ov = 0;
+    if count > 0 {
+        for _ in 0..count {
+            c = (r >> 31) as u16;
+            let nr = r << 1;
+            if (nr ^ r) & 0x8000_0000 != 0 {
+                ov = psw::V;
+            }
+            r = nr;
+        }
+    } else if count < 0 {
+        for _ in 0..(-count) {
+            c = (r & 1) as u16;
+            r = ((r as i32) >> 1) as u32;
+        }
+    }
+    (r, c, ov, count.unsigned_abs())
+}

@@ -1,0 +1,66 @@
+//! The factory and DEC CPU test images from ../shared/testroms, run through the headless
+//! runner's code path. Pass texts and start address per shared/testroms/README.md (images
+//! by the 1801BM1/cpu11 project, CC-BY 3.0).
+
+use dvk::run::{ConsoleMode, Exit, Load, OnHalt, RunConfig, run};
+use dvk_tests::shared_dir;
+
+/// Runs `image` from 200 until `until` appears `times` times, within `max_cycles`.
+fn run_rom(image: &str, until: &str, times: usize, max_cycles: u64) {
+    let Some(shared) = shared_dir() else {
+        println!("skipped: ../shared/testroms not found beside the checkout");
+        return;
+    };
+    let path = shared.join("testroms").join(image);
+    let cfg = RunConfig {
+        loads: vec![Load::Image(path, 0)],
+        start: Some(0o200),
+        console: ConsoleMode::Raw,
+        on_halt: Some(OnHalt::Stop),
+        max_cycles: Some(max_cycles),
+        ..RunConfig::default()
+    };
+    let mut sink = Vec::new();
+    let outcome = run(&cfg, &mut sink, None).expect("the image loads");
+    let text = String::from_utf8_lossy(&outcome.console);
+    let seen = text.matches(until).count();
+    let tail: String = text
+        .chars()
+        .rev()
+        .take(300)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    assert!(
+        seen >= times || (times == 1 && outcome.exit == Exit::Matched),
+        "{image}: expected {until:?} {times} time(s), saw {seen}; exit {:?}; {}\nconsole (last 300 characters): {tail:?}",
+        outcome.exit,
+        outcome.machine.regs_line(),
+    );
+    assert!(
+        !matches!(outcome.exit, Exit::Halted(_)),
+        "{image}: halted: {:?}",
+        outcome.exit
+    );
+}
+
+#[test]
+fn t791401_three_passes() {
+    run_rom("791401.bin", "k prohod", 3, 400_000_000);
+}
+
+#[test]
+fn t791402_eis() {
+    run_rom("791402.bin", "pPOXOd", 1, 400_000_000);
+}
+
+#[test]
+fn vkaac0_basic_instructions() {
+    run_rom("vkaac0.bin", "END PASS", 1, 400_000_000);
+}
+
+#[test]
+fn vkabb0_eis() {
+    run_rom("vkabb0.bin", "END PASS", 1, 400_000_000);
+}
