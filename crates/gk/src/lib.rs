@@ -1,0 +1,198 @@
+//! Rust reference of the DVK-3 graphics kernel and its SMOG-style layer.
+//!
+//! The seed article (Vildanov and Matsokin, *Avtometriya* 1990 No. 4) describes a minimal
+//! graphics kernel for the DVK-3's KGD: a logical screen of 400 x 286 dots with the origin at
+//! the lower left, points, and Bresenham vectors generated from left to right so that a vector
+//! drawn again in XOR is erased without stray dots whatever the order of its ends. This crate
+//! is the reference the guest MACRO-11 library is diffed against byte for byte, so every rule
+//! below is exact and written for 16-bit integer code (`MUL`, `DIV`, `ASH`, `ASHC` of the EIS;
+//! no floating point). Where a product needs 32 bits it says so.
+//!
+//! ```
+//! use gk::Kernel;
+//!
+//! let mut k = Kernel::new();
+//! k.setmod(2)?; // XOR
+//! k.line(-20, 10, 410, 200)?; // CALL LINE(-20,10,410,200), clipped to the screen
+//! assert_eq!(k.tpoint(0, 19), 1);
+//! k.line(410, 200, -20, 10)?; // the same dots, so XOR erases them
+//! assert_eq!(k.frame().lit_dots(), 0);
+//! # Ok::<(), gk::GkError>(())
+//! ```
+//!
+//! # The rules
+//!
+//! Character codes and bit masks written with a leading 0 are octal; every other number in
+//! these rules (coordinates, sizes, counts) is decimal.
+//!
+//! ## Screen and VRAM
+//!
+//! [`Frame`] is the KGD's 16384 bytes of VRAM. Dot (i, j), `0 <= i <= 399`, `0 <= j <= 285`,
+//! origin lower left, is bit `i mod 8` (bit 0 = leftmost dot) of byte `(285 - j)*50 + i div 8`;
+//! a 1 bit is a lit dot (hardware.md 4.3, the seed's formula). Bytes 14300..16383 are never
+//! shown; only `CLEAR` touches them. A dot outside the screen is never written: every routine
+//! clips dot by dot to the screen unless it says otherwise.
+//!
+//! ## Calls and arguments
+//!
+//! Each guest routine is called the RT-11 FORTRAN way, R5 pointing to the argument count
+//! followed by the addresses of the arguments: `CALL LINE(X0,Y0,X1,Y1)`. All arguments are
+//! INTEGER*2 (`i16`); `S` of `TEXT` is a byte array; `X`, `Y`, `Z` are INTEGER*2 arrays.
+//! [`Kernel`] has one method per routine, named like it in lower case, taking the same
+//! arguments in the same order (arrays as slices, the count still passed):
+//!
+//! | Guest call | Rust method |
+//! |---|---|
+//! | `CALL CLEAR` | [`Kernel::clear`] |
+//! | `CALL SETMOD(M)` | [`Kernel::setmod`] |
+//! | `CALL POINT(I,J)` | [`Kernel::point`] |
+//! | `K = TPOINT(I,J)` | [`Kernel::tpoint`] |
+//! | `CALL LINE(X0,Y0,X1,Y1)` | [`Kernel::line`] |
+//! | `CALL HSPAN(X0,X1,Y)` | [`Kernel::hspan`] |
+//! | `CALL RECT(X0,Y0,X1,Y1)` | [`Kernel::rect`] |
+//! | `CALL FRECT(X0,Y0,X1,Y1)` | [`Kernel::frect`] |
+//! | `CALL PLINE(N,X,Y)` | [`Kernel::pline`] |
+//! | `CALL TEXT(I,J,N,S)` | [`Kernel::text`] |
+//! | `CALL WINDOW(X0,Y0,X1,Y1)` | [`Kernel::window`] |
+//! | `CALL VIEWPT(I0,J0,I1,J1)` | [`Kernel::viewpt`] |
+//! | `I = MAPX(X)`, `J = MAPY(Y)` | [`Kernel::mapx`], [`Kernel::mapy`] |
+//! | `CALL WLINE(X0,Y0,X1,Y1)` | [`Kernel::wline`] |
+//! | `CALL GRAPH(N,X,Y)` | [`Kernel::graph`] |
+//! | `CALL AXES(XO,YO,XSTEP,YSTEP)` | [`Kernel::axes`] |
+//! | `CALL SURF(NX,NY,Z,I0,J0,DI,SI,DJ,ZM,ZD)` | [`Kernel::surf`] |
+//!
+//! Where the reference returns a [`GkError`], the guest routine must draw nothing and change
+//! no state. The initial state ([`Kernel::new`]) is: frame all zero, mode 1 (set), window and
+//! viewport both (0, 0)-(399, 285).
+//!
+//! Within one call the mode is fixed, so the resulting frame depends only on how many times
+//! each dot is visited (set: lit if visited; clear: dark if visited; XOR: inverted if visited
+//! an odd number of times), never on the order of the visits. The rules below therefore
+//! define, for each call, the multiset of dots visited; the guest may visit them in any order.
+//!
+//! ## Modes, CLEAR, POINT, TPOINT
+//!
+//! `SETMOD(M)`: M = 0 clear (bit := 0), 1 set (bit := 1), 2 XOR (bit := not bit); any other M
+//! is an error and keeps the mode. `CLEAR` zeroes all 16384 bytes whatever the mode. `POINT`
+//! visits dot (I, J) once if it is on the screen. `TPOINT` returns 1 if (I, J) is on the screen
+//! and lit, else 0 (function value in R0 on the guest).
+//!
+//! ## LINE
+//!
+//! All four coordinates must lie in -8192..8191 ([`COORD_MIN`]..[`COORD_MAX`]), so that every
+//! length below is at most 16383 and `2*L` fits a signed word; otherwise error.
+//!
+//! 1. Order the ends: if `X0 > X1`, or `X0 = X1` and `Y0 > Y1`, swap them. Now `(xa, ya)` is
+//!    the left end (the bottom end of a vertical vector).
+//! 2. `dx = xb - xa >= 0`, `dy = yb - ya`, `sy = -1` if `dy < 0` else `+1`. If `dx >= |dy|` the
+//!    major axis is x: `L = dx`, `S = |dy|`, major start `a0 = xa` stepping `+1`, minor start
+//!    `b0 = ya` stepping `sy`. Otherwise the major axis is y: `L = |dy|`, `S = dx`, `a0 = ya`
+//!    stepping `sy`, `b0 = xa` stepping `+1`.
+//! 3. The vector's dots are, for `n = 0, 1, .., L`: major coordinate `a0 + n*step_a`, minor
+//!    coordinate `b0 + k(n)*step_b`, with `k(n) = floor((2*n*S + L) / (2*L))` (for `L = 0` the
+//!    single dot (xa, ya)). That is the nearest minor coordinate to the true line, and an exact
+//!    tie (fraction 1/2) goes to the larger `k`, i.e. away from the left end.
+//! 4. Incrementally: `k = 0`, `e = -L`; after each dot, `e += 2*S`, and if `e >= 0` then
+//!    `k += 1`, `e -= 2*L`. The `>=` is the tie rule. `e` stays within -2L..2S, a 16-bit word.
+//! 5. Clipping: the dots drawn are exactly the dots of the unclipped vector (3) that lie on
+//!    the screen, so swapped ends, XOR erasure and "no dot twice" hold for clipped vectors too.
+//!    The surviving `n` form one interval `n_lo..=n_hi`, found without walking:
+//!    * major bounds: the `n` in `0..=L` whose major coordinate lies in its screen range;
+//!    * minor bounds: let `klo..=khi` be the `k` whose minor coordinate lies in its screen range
+//!      (with `step_b = -1` the bounds swap and negate). If `khi < 0` or `klo > S`, nothing
+//!      is drawn. If `klo > 0`: `n >= ceil(L*(2*klo - 1) / (2*S))`. If `khi < S`:
+//!      `n <= floor((L*(2*khi + 1) - 1) / (2*S))`. Because `klo <= S` and `khi < S` there,
+//!      both quotients are below `L`; the products need 32 bits (`MUL`, then `DIV`).
+//!    * then start at `n_lo` with `t = 2*n_lo*S + L` (32 bits): `k = t div 2L`,
+//!      `e = (t mod 2L) - 2L`, and run step 4 up to `n_hi`.
+//!
+//! ## HSPAN, RECT, FRECT
+//!
+//! `HSPAN(X0,X1,Y)` visits every on-screen dot (x, Y), `min(X0,X1) <= x <= max(X0,X1)`, once.
+//! `RECT(X0,Y0,X1,Y1)`, with `xl, xr` and `yb, yt` the ordered corners: `HSPAN(xl,xr,yb)`;
+//! if `yt > yb` also `HSPAN(xl,xr,yt)` and, for `yb < j < yt`, the dots (xl, j) and, if
+//! `xr > xl`, (xr, j). Every dot of the outline is visited once. `FRECT` visits every dot of
+//! the rectangle, border included, once. These three take any `i16` coordinates.
+//!
+//! ## PLINE
+//!
+//! `PLINE(N,X,Y)`: N <= 0 draws nothing; N = 1 visits the dot (X(1), Y(1)) as `LINE` would.
+//! Otherwise segment 1, (X(1),Y(1))-(X(2),Y(2)), is drawn as `LINE`, and each later segment
+//! k-1..k as `LINE` without the dot at its first end (X(k-1), Y(k-1)). After the end ordering
+//! of `LINE` step 1, that dot is `n = 0` if the ends were not swapped and `n = L` if they
+//! were, so the guest only raises `n_lo` to 1 or lowers `n_hi` to `L - 1`; a zero-length
+//! later segment draws nothing. Shared vertices are thus visited once; dots where the
+//! polyline crosses or retraces itself are visited once per pass. Coordinates as for `LINE`.
+//!
+//! ## TEXT
+//!
+//! `TEXT(I,J,N,S)`: I and J in -8192..8191; N <= 0 draws nothing; S must hold at least N
+//! bytes (else error). Character c = S(m), m = 1..N, has its cell's
+//! lower-left dot at (I + 6*(m-1), J). Cells whose left column is beyond 399 are not drawn
+//! (the guest may stop at the first). If `040 <= c <= 0176`, glyph row r (0 = top), column b
+//! (0 = left) of [`FONT`]`[c - 040]` — bit b of byte r — visits dot (x + b, J + 7 - r) when
+//! the bit is 1. Other codes draw nothing but still take a cell. Glyph 0 bits are not
+//! visited, so the background shows through. See the `font` table, 7 bytes per glyph.
+//!
+//! ## WINDOW, VIEWPT, MAPX, MAPY, WLINE, GRAPH
+//!
+//! World coordinates (window corners, `MAPX`/`MAPY`/`WLINE`/`GRAPH`/`AXES` arguments) must lie
+//! in -16384..16383 ([`WORLD_MIN`]..[`WORLD_MAX`]); viewport corners in -8192..8191; the
+//! window needs `X1 != X0` and `Y1 != Y0`. Mapping with window (w0, w1) and viewport (v0, v1)
+//! on one axis: `num = (v - w0)*(v1 - v0)` (32 bits), `den = w1 - w0`; if `den < 0` negate
+//! both; `q = (|num| + (den >> 1)) div den`, negated if `num < 0` (round half away from zero;
+//! [`round_div`]); result `v0 + q`, saturated to -8192..8191. The guest may saturate `q` at
+//! +-16384 when `DIV` overflows; the result is the same. `WLINE` is `LINE` of the mapped ends;
+//! `GRAPH(N,X,Y)` is `PLINE` of the mapped points.
+//!
+//! ## AXES
+//!
+//! `AXES(XO,YO,XSTEP,YSTEP)`, with `xlo, xhi` / `ylo, yhi` the ordered window bounds,
+//! `ia = MAPX(XO)`, `ja = MAPY(YO)`:
+//! * x axis: `LINE(MAPX(xlo), ja, MAPX(xhi), ja)`; y axis: `LINE(ia, MAPY(ylo), ia, MAPY(yhi))`;
+//! * if `XSTEP > 0`, for each v in `xlo..=xhi` with `(v - XO) mod XSTEP = 0`, `i = MAPX(v)`:
+//!   dots (i, ja-1), (i, ja-2), (i, ja-3), and the label at (i - 3*len, ja - 12);
+//! * if `YSTEP > 0`, for each v in `ylo..=yhi` with `(v - YO) mod YSTEP = 0`, `j = MAPY(v)`:
+//!   dots (ia-3, j), (ia-2, j), (ia-1, j), and the label at (ia - 4 - 6*len, j - 4);
+//! * a label is the decimal text of v (`-` then digits, no leading zeros, `0` for zero), `len`
+//!   its length, drawn by the `TEXT` rule (without `TEXT`'s range check on I and J).
+//!
+//! The axes, ticks and labels are separate figures, so where they meet a dot is visited more
+//! than once; AXES is meant for mode set.
+//!
+//! ## SURF
+//!
+//! `SURF(NX,NY,Z,I0,J0,DI,SI,DJ,ZM,ZD)`: Z holds `NX*NY` heights, `Z[iy*NX + ix]` (FORTRAN
+//! `Z(NX,NY)`). `ZD = 0` is an error; then `NX <= 0` or `NY <= 0` draws nothing; a Z shorter
+//! than `NX*NY` is an error. The other arguments take any `i16`.
+//! * Node (ix, iy): `h = round(Z*ZM / ZD)` by the rounding of `MAPX`, saturated to
+//!   -8192..8191; `i = I0 + ix*DI + iy*SI` and `j = J0 + iy*DJ + h`, each computed in 32 bits
+//!   and saturated to -8192..8191. Row iy = 0 is the front.
+//! * Horizon: for each column c = 0..399, `up[c] = -32768` and `lo[c] = 32767` at the start.
+//! * Segment order: for iy = 0..NY-1: first, if iy > 0, the links (ix, iy-1)-(ix, iy) for
+//!   ix = 0..NX-1; then the row segments (ix, iy)-(ix+1, iy) for ix = 0..NX-2.
+//! * Each segment's dots are those of `LINE` clipped to columns 0..399 only (rows are not
+//!   clipped: the clip box of `LINE` step 5 is 0..399 by -8192..8191). A dot (i, j) is visible
+//!   if `j > up[i]` or `j < lo[i]`, judged against the horizon as it stood before the segment;
+//!   visible dots on the screen are visited. After the segment, for every one of its dots,
+//!   `up[i] = max(up[i], j)`, `lo[i] = min(lo[i], j)`. (Since a segment's dots in one column
+//!   are consecutive, the guest can widen the horizon when the walk leaves a column.)
+//!
+//! A dot once visited lies inside the horizon afterwards, so SURF visits no dot twice and
+//! works in XOR. A grid of one node draws nothing.
+
+mod error;
+mod font;
+mod frame;
+mod kernel;
+mod line;
+mod smog;
+
+pub use error::GkError;
+pub use font::{CELL_HEIGHT, CELL_WIDTH, FIRST_CODE, FONT, LAST_CODE, glyph};
+pub use frame::{
+    BYTES_PER_LINE, Frame, HEIGHT, Mode, VISIBLE_BYTES, VRAM_SIZE, WIDTH, dot_address,
+};
+pub use kernel::Kernel;
+pub use line::{COORD_MAX, COORD_MIN, line_dots};
+pub use smog::{WORLD_MAX, WORLD_MIN, round_div};
