@@ -261,16 +261,19 @@ impl Cpu {
                 if self.stop.is_some() {
                     return;
                 }
+                if self.waiting {
+                    // Nothing happens until an event: jump to it.
+                    self.cycles = self.cycles.max(limit);
+                    return;
+                }
+            }
+            // The hot loop: only an instruction that raises `attention` leaves it early.
+            while self.cycles < limit && !self.attention {
+                self.step_instruction(bus);
             }
             if self.cycles >= limit {
                 return;
             }
-            if self.waiting {
-                // Nothing happens until an event: jump to it.
-                self.cycles = limit;
-                return;
-            }
-            self.step_instruction(bus);
         }
     }
 
