@@ -1802,7 +1802,9 @@ const fn parse_art<const N: usize>(art: &str) -> [Glyph; N] {
                     panic!("font art: a glyph row is not 7 dots wide");
                 }
                 if row == GLYPH_HEIGHT {
-                    panic!("font art: a glyph has more than 8 rows, or a row before the first label");
+                    panic!(
+                        "font art: a glyph has more than 8 rows, or a row before the first label"
+                    );
                 }
                 let mut bits = 0u8;
                 let mut x = 0;
@@ -1892,10 +1894,18 @@ mod tests {
             assert_ne!(glyph(code, CharSet::Latin), BLANK_GLYPH, "Latin {code:o}");
         }
         for code in 0o100u8..=0o177 {
-            assert_ne!(glyph(code, CharSet::Cyrillic), BLANK_GLYPH, "Cyrillic {code:o}");
+            assert_ne!(
+                glyph(code, CharSet::Cyrillic),
+                BLANK_GLYPH,
+                "Cyrillic {code:o}"
+            );
         }
         for code in (0o100u8..=0o137).chain([0o177]) {
-            assert_ne!(glyph(code, CharSet::Graphics), BLANK_GLYPH, "graphics {code:o}");
+            assert_ne!(
+                glyph(code, CharSet::Graphics),
+                BLANK_GLYPH,
+                "graphics {code:o}"
+            );
         }
     }
 
@@ -1911,7 +1921,10 @@ mod tests {
         assert_eq!(glyph(0o160, CharSet::Cyrillic)[0], 0b0111110);
         assert_eq!(glyph(0o125, CharSet::Graphics)[3], 0b1111111);
         assert_eq!(glyph(0o61, CharSet::Graphics), glyph(0o61, CharSet::Latin));
-        assert_eq!(glyph(0o141, CharSet::Graphics), glyph(0o141, CharSet::Latin));
+        assert_eq!(
+            glyph(0o141, CharSet::Graphics),
+            glyph(0o141, CharSet::Latin)
+        );
     }
 
     #[test]
@@ -1919,7 +1932,9 @@ mod tests {
         // Letters that share a shape across alphabets (A/А, o/о, ...) may share a glyph;
         // within one alphabet every glyph must differ.
         let latin: Vec<Glyph> = (0o40u8..0o177).map(|c| glyph(c, CharSet::Latin)).collect();
-        let cyr: Vec<Glyph> = (0o100u8..=0o177).map(|c| glyph(c, CharSet::Cyrillic)).collect();
+        let cyr: Vec<Glyph> = (0o100u8..=0o177)
+            .map(|c| glyph(c, CharSet::Cyrillic))
+            .collect();
         for table in [&latin, &cyr] {
             for i in 0..table.len() {
                 for j in i + 1..table.len() {

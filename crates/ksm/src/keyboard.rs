@@ -14,7 +14,7 @@
 //! - Latin letters follow the host's QWERTY positions; in the Cyrillic layout the same
 //!   positions give ЙЦУКЕН (q → й, w → ц, ..., `[` → х, `]` → ъ, `;` → ж, `'` → э,
 //!   `,` → б, `.` → ю, `` ` `` → е (KOI-7 has no ё), `/` → `.` and Shift+`/` → `,`).
-//!   The real MS 7004 prints JCUKEN Latin letters on its keys; a host keyboard does not.
+//!   The Latin layout follows the host keyboard so that its keys type what they show.
 //! - The digit row and the other symbols are the same in both layouts.
 //! - The toggle sends SO/SI by default ([`ToggleCodes::ShiftCodes`], as the FPGA firmware
 //!   does); [`ToggleCodes::Silent`] switches the layout without telling the host.
@@ -388,8 +388,8 @@ impl Keyboard {
     }
 }
 
-/// Suggested pause between pasted keystrokes, in milliseconds: emulators that type faster
-/// lose keys (20 ms is the figure settled on by other emulators' paste features).
+/// Suggested pause between pasted keystrokes, in milliseconds: keystrokes much closer than
+/// this can arrive before the guest has taken the previous one from the console receiver.
 pub const PASTE_INTERVAL_MS: u64 = 20;
 
 /// Paced typing: holds bytes to be typed and hands them out one at a time, no sooner than
@@ -480,11 +480,17 @@ mod tests {
         assert_eq!(kb.press(Key::RusLat, false, false), vec![SO]);
         assert_eq!(kb.layout(), Shift::Cyrillic);
         // й ц у к е н → 112 103 125 113 105 116
-        assert_eq!(type_keys(&mut kb, "qwerty"), vec![0o112, 0o103, 0o125, 0o113, 0o105, 0o116]);
+        assert_eq!(
+            type_keys(&mut kb, "qwerty"),
+            vec![0o112, 0o103, 0o125, 0o113, 0o105, 0o116]
+        );
         // Shift gives capitals: Й = 152.
         assert_eq!(kb.press(Key::Char('q'), true, false), vec![0o152]);
         // х ъ ж э б ю
-        assert_eq!(type_keys(&mut kb, "[];',."), vec![0o110, 0o137, 0o126, 0o134, 0o102, 0o100]);
+        assert_eq!(
+            type_keys(&mut kb, "[];',."),
+            vec![0o110, 0o137, 0o126, 0o134, 0o102, 0o100]
+        );
         assert_eq!(kb.press(Key::Char('/'), false, false), b".");
         assert_eq!(kb.press(Key::Char('/'), true, false), b",");
         assert_eq!(type_keys(&mut kb, "123 "), b"123 ");
@@ -550,16 +556,40 @@ mod tests {
     #[test]
     fn keypad_numeric_and_alternate() {
         let mut kb = Keyboard::new();
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Digit(7)), false, false), b"7");
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Digit(7)), false, false),
+            b"7"
+        );
         assert_eq!(kb.press(Key::Keypad(KeypadKey::Enter), false, false), b"\r");
-        assert!(kb.press(Key::Keypad(KeypadKey::Digit(10)), false, false).is_empty());
+        assert!(
+            kb.press(Key::Keypad(KeypadKey::Digit(10)), false, false)
+                .is_empty()
+        );
         kb.set_alternate_keypad(true);
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Digit(0)), false, false), b"\x1b?p");
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Digit(9)), false, false), b"\x1b?y");
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Period), false, false), b"\x1b?n");
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Minus), false, false), b"\x1b?m");
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Comma), false, false), b"\x1b?l");
-        assert_eq!(kb.press(Key::Keypad(KeypadKey::Enter), false, false), b"\x1b?M");
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Digit(0)), false, false),
+            b"\x1b?p"
+        );
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Digit(9)), false, false),
+            b"\x1b?y"
+        );
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Period), false, false),
+            b"\x1b?n"
+        );
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Minus), false, false),
+            b"\x1b?m"
+        );
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Comma), false, false),
+            b"\x1b?l"
+        );
+        assert_eq!(
+            kb.press(Key::Keypad(KeypadKey::Enter), false, false),
+            b"\x1b?M"
+        );
     }
 
     #[test]
@@ -587,6 +617,54 @@ mod tests {
         let mut kb = Keyboard::with_toggle_codes(ToggleCodes::Silent);
         assert_eq!(kb.paste("Да"), b"dA".to_vec());
         assert_eq!(kb.layout(), Shift::Latin);
+    }
+
+    fn any_key() -> impl proptest::strategy::Strategy<Value = Key> {
+        use proptest::prelude::*;
+        prop_oneof![
+            any::<char>().prop_map(Key::Char),
+            (0u8..0o200).prop_map(|b| Key::Char(char::from(b))),
+            Just(Key::Enter),
+            Just(Key::Backspace),
+            Just(Key::Up),
+            Just(Key::Pf3),
+            Just(Key::RusLat),
+            Just(Key::CapsLock),
+            any::<u8>().prop_map(|d| Key::Keypad(KeypadKey::Digit(d))),
+            Just(Key::Keypad(KeypadKey::Enter)),
+        ]
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn keys_send_only_seven_bit_codes(
+            keys in proptest::collection::vec((any_key(), proptest::prelude::any::<bool>(), proptest::prelude::any::<bool>()), 0..100),
+            alternate in proptest::prelude::any::<bool>(),
+        ) {
+            let mut kb = Keyboard::new();
+            kb.set_alternate_keypad(alternate);
+            for (key, shift, ctrl) in keys {
+                let bytes = kb.press(key, shift, ctrl);
+                proptest::prop_assert!(bytes.len() <= 3);
+                proptest::prop_assert!(bytes.iter().all(|&b| b < 0o200));
+            }
+        }
+
+        #[test]
+        fn pasted_text_decodes_back(text in "[ -~А-яЁё\\n]{0,80}") {
+            let mut kb = Keyboard::new();
+            let bytes = kb.paste(&text);
+            let want: String = text
+                .chars()
+                .map(|c| match c {
+                    '\n' => '\r',
+                    'ё' => 'е',
+                    'Ё' => 'Е',
+                    c => c,
+                })
+                .collect();
+            proptest::prop_assert_eq!(koi7::decode(&bytes), want);
+        }
     }
 
     #[test]

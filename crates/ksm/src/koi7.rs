@@ -1,8 +1,9 @@
 //! KOI-7: the 7-bit character code of the KSM, with its Latin and Cyrillic halves.
 //!
 //! Facts relied on (hardware.md section 5, from MAME's dvk_ksm.cpp and the FPGA KSM firmware):
-//! - Set N0/N1: codes 040-177 are ASCII; after SO (016) the codes 100-177 are Cyrillic, equal
-//!   to the KOI-8 code with bit 7 set: 100-137 lower case, 140-177 upper case, in the order
+//! - Set N0/N1: codes 040-177 are ASCII; after SO (016) the codes 100-177 are Cyrillic
+//!   letters whose KOI-8 codes are the same codes with bit 7 set (KOI-8 = code | 200):
+//!   100-137 lower case, 140-177 upper case, in the order
 //!   ю а б ц д е ф г х и й к л м н о п я р с т у ж в ь ы з ш э щ ч ъ; SI (017) goes back to
 //!   Latin. Codes 000-077 (controls, digits, punctuation, space) mean the same in both halves.
 //! - The KSM is a 7-bit terminal: the FPGA firmware clears bit 7 of every received byte

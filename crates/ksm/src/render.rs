@@ -74,7 +74,12 @@ impl Terminal {
 
     /// Draws picture row `row` (0 the status line, 1-24 the user rows) into its 11 scan
     /// lines of an 800 x 275 buffer, leaving the other lines alone.
-    pub fn render_row(&self, row: usize, pixels: &mut [u8], cursor_on: bool) -> Result<(), KsmError> {
+    pub fn render_row(
+        &self,
+        row: usize,
+        pixels: &mut [u8],
+        cursor_on: bool,
+    ) -> Result<(), KsmError> {
         check_buffer(pixels)?;
         if row >= PICTURE_ROWS {
             return Err(KsmError::RowOutOfRange { row });
@@ -107,7 +112,8 @@ impl Terminal {
             return;
         };
         let cursor_col = (cursor_on && row == self.cursor_picture_row()).then(|| self.cursor().1);
-        let band = &mut pixels[row * CELL_HEIGHT * PIXEL_WIDTH..(row + 1) * CELL_HEIGHT * PIXEL_WIDTH];
+        let band =
+            &mut pixels[row * CELL_HEIGHT * PIXEL_WIDTH..(row + 1) * CELL_HEIGHT * PIXEL_WIDTH];
         draw_row(cells, cursor_col, band);
     }
 }
@@ -163,8 +169,14 @@ mod tests {
             assert_eq!(&got, want, "scan line {y}");
         }
         // Nothing else on the user screen is lit.
-        let lit: usize = px[CELL_HEIGHT * PIXEL_WIDTH..].iter().map(|&p| usize::from(p)).sum();
-        let a_dots: u32 = glyph(b'A', CharSet::Latin).iter().map(|r| r.count_ones()).sum();
+        let lit: usize = px[CELL_HEIGHT * PIXEL_WIDTH..]
+            .iter()
+            .map(|&p| usize::from(p))
+            .sum();
+        let a_dots: u32 = glyph(b'A', CharSet::Latin)
+            .iter()
+            .map(|r| r.count_ones())
+            .sum();
         assert_eq!(lit, a_dots as usize);
     }
 

@@ -1,7 +1,7 @@
 //! The KSM terminal: VT52 with the DVK extras, 80 x 24 user rows and a status line.
 //!
 //! Facts relied on (hardware.md section 5; MAME dvk_ksm.cpp notes and terminfo entry; the
-//! FPGA KSM firmware, whose routine names are given in brackets):
+//! FPGA KSM firmware, whose routine names are given in parentheses):
 //! - Screen: 80 x 24 user rows plus a 25th status line at the top; no attributes.
 //! - The terminal is 7-bit: bit 7 of every received byte is cleared.
 //! - Controls: BEL, BS, HT, LF, CR, SO (Cyrillic), SI (Latin), ENQ (identify). Other
@@ -12,9 +12,9 @@
 //!   identify; ESC = / ESC > alternate keypad on/off; ESC F / ESC G graphics set on/off
 //!   (codes 100-137); ESC [ / ESC \ hold screen on/off.
 //! - ESC Y: a row number past the last row leaves the row alone, a column past the last
-//!   column puts the cursor in the last column [CURMOVE].
-//! - HT goes to the next multiple of 8; from column 72 on it moves one column [HTAB].
-//! - LF scrolls the screen up at the bottom row [LFEED]; BS stops at column 0 [CLEFT]
+//!   column puts the cursor in the last column (`CURMOVE`).
+//! - HT goes to the next multiple of 8; from column 72 on it moves one column (`HTAB`).
+//! - LF scrolls the screen up at the bottom row (`LFEED`); BS stops at column 0 (`CLEFT`)
 //!   unless wraparound is on.
 //! - Setup bits of the real KSM (MAME): auto wraparound (default on), character set N0/N1
 //!   or N2 (default N0/N1), auto LF (default off). The terminfo entry has `am` and `bw`:
@@ -33,9 +33,12 @@
 //!   firmware's comments call them the other way round. The cursor does not move.
 //! - ESC S opens a blank line below the cursor row (the rows below move down, the last is
 //!   lost) and ESC T opens a blank line above it (the rows above move up, the first is
-//!   lost), as the FPGA firmware does [INSDOWN, INSUP]. The cursor does not move.
+//!   lost), as the FPGA firmware does (`INSDOWN`, `INSUP`). The cursor does not move.
 //! - Auto LF, when on, makes LF also return the carriage (new-line mode).
-//! - Hold screen [SCRLUP]: while on, after 23 lines have scrolled the terminal sends XOFF
+//! - SO/SI from the computer change only what is shown; the keyboard layout changes only
+//!   with the Latin/Cyrillic key (the FPGA firmware keeps one flag for both, so there the
+//!   layout follows the host's echo of the SO/SI that the key sends).
+//! - Hold screen (`SCRLUP`): while on, after 23 lines have scrolled the terminal sends XOFF
 //!   (023), performs that scroll and then holds every further byte until
 //!   [`Terminal::release_hold`] (the Hold Screen key) lets one more line through, or a whole
 //!   screen with Shift; releasing sends XON (021). At most [`HOLD_QUEUE_LIMIT`] bytes are
@@ -44,8 +47,9 @@
 //! - Graphics mode shows the graphics glyphs for 100-137 and 177 (see [`crate::cell`]);
 //!   other codes follow the SO/SI half as usual.
 //! - The status line layout is this project's own: the real card shows the line speed and
-//!   nine setup bits in a layout not documented; here it shows the keyboard layout, Caps
-//!   Lock, keypad, hold, graphics and shift states and the line speed.
+//!   nine setup bits in a layout not documented; here it shows the keyboard layout (LAT,
+//!   RUS, or KOI7 for set N2), Caps Lock, the alternate keypad, hold screen and its WAIT
+//!   state, graphics mode and the line speed.
 
 use std::collections::VecDeque;
 
@@ -136,6 +140,7 @@ pub struct Terminal {
     dirty: u32,
     generation: u64,
     keyboard: Keyboard,
+    last_cursor_on: Option<bool>,
 }
 
 impl Default for Terminal {
@@ -170,6 +175,7 @@ impl Terminal {
             dirty: ALL_ROWS,
             generation: 0,
             keyboard: Keyboard::new(),
+            last_cursor_on: None,
         };
         t.refresh_status();
         t
@@ -375,6 +381,19 @@ impl Terminal {
             };
             self.process(b);
         }
+    }
+
+    /// The cursor phase of the last [`Terminal::render_dirty`].
+    pub(crate) fn last_cursor_on(&self) -> Option<bool> {
+        self.last_cursor_on
+    }
+
+    pub(crate) fn set_last_cursor_on(&mut self, on: bool) {
+        self.last_cursor_on = Some(on);
+    }
+
+    pub(crate) fn mark_cursor_row(&mut self) {
+        self.mark_user_row(self.row);
     }
 
     fn set_hold(&mut self, on: bool) {
@@ -784,9 +803,10 @@ mod tests {
         assert!(t.take_reply().is_empty());
         t.feed(0o5);
         assert_eq!(t.take_reply(), b"\x1b/M");
-        let mut setup = Setup::default();
-        setup.identify = b"\x1b/K".to_vec();
-        t.set_setup(setup);
+        t.set_setup(Setup {
+            identify: b"\x1b/K".to_vec(),
+            ..Setup::default()
+        });
         t.feed_bytes(b"\x1bZ");
         assert_eq!(t.take_reply(), b"\x1b/K");
     }
@@ -913,11 +933,17 @@ mod tests {
         t.feed_bytes(&esc_y(5, 1));
         t.feed_bytes(b"\x1bS");
         let rows = t.text_rows();
-        assert_eq!((rows[5].as_str(), rows[6].as_str(), rows[7].as_str()), ("R5", "", "R6"));
+        assert_eq!(
+            (rows[5].as_str(), rows[6].as_str(), rows[7].as_str()),
+            ("R5", "", "R6")
+        );
         assert_eq!(rows[23], "R22");
         t.feed_bytes(b"\x1bT");
         let rows = t.text_rows();
-        assert_eq!((rows[0].as_str(), rows[3].as_str(), rows[4].as_str()), ("R1", "R4", ""));
+        assert_eq!(
+            (rows[0].as_str(), rows[3].as_str(), rows[4].as_str()),
+            ("R1", "R4", "")
+        );
         assert_eq!(rows[5], "R5");
         assert_eq!(t.cursor(), (5, 1));
     }
@@ -1019,6 +1045,31 @@ mod tests {
         assert_eq!(t.shift(), Shift::Latin);
         assert!(!t.graphics_mode());
         assert_eq!(t.cursor(), (0, 0));
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_byte_stream_keeps_the_terminal_sane(
+            bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..2000),
+            hold in proptest::prelude::any::<bool>(),
+        ) {
+            let mut t = Terminal::new();
+            if hold {
+                t.feed_bytes(b"\x1b[");
+            }
+            t.feed_bytes(&bytes);
+            t.release_hold(true);
+            let (row, col) = t.cursor();
+            proptest::prop_assert!(row < ROWS && col < COLUMNS);
+            let rows = t.text_rows();
+            proptest::prop_assert_eq!(rows.len(), ROWS);
+            for r in &rows {
+                proptest::prop_assert!(r.chars().count() <= COLUMNS);
+            }
+            proptest::prop_assert!(t.status_text().chars().count() <= COLUMNS);
+            proptest::prop_assert!(t.take_dirty() <= ALL_ROWS);
+            proptest::prop_assert!(t.take_reply().iter().all(|&b| b < 0o200));
+        }
     }
 
     #[test]
