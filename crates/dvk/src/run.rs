@@ -292,6 +292,9 @@ pub fn run(
             Some(t) => run_traced(&mut m, slice_end, t),
             None => m.run_until(slice_end),
         }
+        if m.cpu.stop.is_some() {
+            m.board.uart.drain();
+        }
         let fresh = std::mem::take(&mut m.board.uart.output);
         if !fresh.is_empty() {
             let start = shown.len();

@@ -203,6 +203,14 @@ impl Uart {
         }
     }
 
+    /// Finishes the character on the line, if any, as the hardware does after the CPU
+    /// stops: what was written to XBUF still reaches the terminal.
+    pub fn drain(&mut self) {
+        if let Some((_, t)) = self.tx_busy {
+            self.tick(t);
+        }
+    }
+
     /// The vector of the pending request, receiver first.
     pub fn irq(&self) -> Option<u16> {
         if self.rx_req {

@@ -255,6 +255,9 @@ impl Cpu {
     pub fn run<B: Bus>(&mut self, bus: &mut B, limit: u64) {
         let mut limit = limit;
         loop {
+            if self.stop.is_some() {
+                return;
+            }
             if self.attention {
                 limit = limit.min(bus.next_event());
                 self.service(bus);
@@ -413,6 +416,8 @@ impl Cpu {
                 vector,
                 pc: self.r[7],
             });
+            // Leaves the run loop at once.
+            self.attention = true;
             return;
         }
         if !self.halt_mode() {

@@ -1,0 +1,332 @@
+//! The `dvk` command run as a user runs it: arguments in, exit code and output checked.
+
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+fn dvk(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dvk"))
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .expect("dvk runs")
+}
+
+fn shared() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared");
+    dir.join("testroms").is_dir().then_some(dir)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dvk-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// A tiny program: print "HI" on the console, then HALT.
+fn hello_image() -> Vec<u8> {
+    let code: [u16; 12] = [
+        0o012700, 0o001030, // 1000: MOV #1030,R0
+        0o105737, 0o177564, // 1004: TSTB @#177564
+        0o100375, //           1010: BPL 1004
+        0o112037, 0o177566, // 1012: MOVB (R0)+,@#177566
+        0o105710, //           1016: TSTB (R0)
+        0o001371, //           1020: BNE 1004
+        0o000000, //           1022: HALT
+        0o000000, 0o000000,
+    ];
+    let mut bytes: Vec<u8> = code.iter().flat_map(|w| w.to_le_bytes()).collect();
+    bytes.truncate(0o30);
+    bytes.extend_from_slice(b"HI\0\0");
+    bytes
+}
+
+#[test]
+fn headless_run_prints_and_halts_with_exit_3() {
+    let img = tmp("hello.bin");
+    std::fs::write(&img, hello_image()).unwrap();
+    let spec = format!("{}@1000", img.display());
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        &spec,
+        "--start",
+        "1000",
+        "--regs",
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "HI");
+    let err = text(&out.stderr);
+    assert!(err.contains("HALT instruction"), "{err}");
+    assert!(err.contains("PC=001024"), "{err}");
+    assert!(err.contains("no ROM loaded"), "{err}");
+    assert!(err.contains("R0=001032"), "{err}");
+}
+
+#[test]
+fn until_stops_with_exit_0_and_max_cycles_with_exit_2() {
+    let img = tmp("hello2.bin");
+    std::fs::write(&img, hello_image()).unwrap();
+    let spec = format!("{}@1000", img.display());
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        &spec,
+        "--start",
+        "1000",
+        "--until",
+        "HI",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        &spec,
+        "--start",
+        "1000",
+        "--max-cycles",
+        "100",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("cycle limit"));
+}
+
+#[test]
+fn typed_keys_reach_the_program() {
+    // 1000: TSTB @#177560; BPL 1000; MOVB @#177562,R0; CMPB R0,#'Q; BNE 1000; HALT
+    let code: [u16; 10] = [
+        0o105737, 0o177560, 0o100375, 0o113700, 0o177562, 0o120027, 0o000121, 0o001367, 0o000000, 0,
+    ];
+    let img = tmp("keys.bin");
+    std::fs::write(
+        &img,
+        code.iter()
+            .flat_map(|w| w.to_le_bytes())
+            .collect::<Vec<u8>>(),
+    )
+    .unwrap();
+    let spec = format!("{}@1000", img.display());
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        &spec,
+        "--start",
+        "1000",
+        "--type",
+        "ab\\121",
+        "--max-cycles",
+        "10000000",
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+}
+
+#[test]
+fn bad_input_gets_one_line_errors_and_exit_1() {
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "--load".into(),
+                "/nonexistent/x.bin".into(),
+                "--start".into(),
+                "200".into(),
+            ],
+            "/nonexistent/x.bin",
+        ),
+        (vec!["--start".into(), "208".into()], "not an octal number"),
+        (
+            vec![
+                "--on-halt".into(),
+                "monitor".into(),
+                "--start".into(),
+                "0".into(),
+            ],
+            "needs a ROM",
+        ),
+        (vec![], "nothing to start"),
+        (
+            vec!["--type".into(), "\\q".into(), "--start".into(), "0".into()],
+            "unknown escape",
+        ),
+        (
+            vec!["--ps".into(), "400".into(), "--start".into(), "0".into()],
+            "low byte",
+        ),
+    ];
+    for (extra, expect) in cases {
+        let mut args = vec!["run".to_string(), "--headless".to_string()];
+        args.extend(extra.clone());
+        let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = dvk(&argv);
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{extra:?}: {}",
+            text(&out.stderr)
+        );
+        let err = text(&out.stderr);
+        assert!(err.contains(expect), "{extra:?}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{extra:?}: one line: {err}"
+        );
+    }
+}
+
+#[test]
+fn malformed_lda_and_oversized_image_are_reported() {
+    let lda = tmp("bad.lda");
+    // One block at 1000 with 2 data bytes and a wrong checksum.
+    std::fs::write(&lda, [1u8, 0, 8, 0, 0, 2, 1, 2, 0o77]).unwrap();
+    let out = dvk(&["run", "--headless", "--lda", lda.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("bad.lda") && err.contains("checksum"), "{err}");
+    let big = tmp("big.bin");
+    std::fs::write(&big, vec![0u8; 0o160002]).unwrap();
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        big.to_str().unwrap(),
+        "--start",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("big.bin") && err.contains("past the end of user RAM"),
+        "{err}"
+    );
+}
+
+#[test]
+fn lda_start_address_is_used() {
+    // Block at 1000: HALT; end block with start 1000.
+    let mut tape = vec![1u8, 0, 8, 0, 0, 2, 0, 0];
+    let sum: u8 = tape.iter().fold(0u8, |s, &b| s.wrapping_add(b));
+    tape.push(sum.wrapping_neg());
+    let end = [1u8, 0, 6, 0, 0, 2];
+    let sum: u8 = end.iter().fold(0u8, |s, &b| s.wrapping_add(b));
+    tape.extend_from_slice(&end);
+    tape.push(sum.wrapping_neg());
+    let lda = tmp("halt.lda");
+    std::fs::write(&lda, tape).unwrap();
+    let out = dvk(&["run", "--headless", "--lda", lda.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("PC=001002"));
+}
+
+#[test]
+fn trace_writes_one_line_per_instruction() {
+    let img = tmp("hello3.bin");
+    std::fs::write(&img, hello_image()).unwrap();
+    let trace = tmp("trace.txt");
+    let spec = format!("{}@1000", img.display());
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        &spec,
+        "--start",
+        "1000",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let t = std::fs::read_to_string(&trace).unwrap();
+    let first = t.lines().next().unwrap();
+    assert!(first.contains("001000 MOV #001030,R0"), "{first}");
+    assert!(t.lines().any(|l| l.contains("MOVB (R0)+,@#177566")));
+}
+
+#[test]
+fn factory_test_791401_passes_from_the_command_line() {
+    let Some(shared) = shared() else {
+        println!("skipped: ../shared/testroms not found beside the checkout");
+        return;
+    };
+    let rom = shared.join("testroms/791401.bin");
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        rom.to_str().unwrap(),
+        "--start",
+        "200",
+        "--console",
+        "raw",
+        "--until",
+        "k prohod",
+        "--max-cycles",
+        "400000000",
+        "--on-halt",
+        "stop",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("k prohod"));
+}
+
+#[test]
+fn console_utf8_translates_koi7() {
+    let Some(shared) = shared() else {
+        println!("skipped: ../shared/testroms not found beside the checkout");
+        return;
+    };
+    let rom = shared.join("testroms/791401.bin");
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--load",
+        rom.to_str().unwrap(),
+        "--start",
+        "200",
+        "--until",
+        "К ПРОХОД",
+        "--max-cycles",
+        "400000000",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+}
+
+#[test]
+fn disasm_prints_macro11() {
+    let img = tmp("dis.bin");
+    std::fs::write(&img, hello_image()).unwrap();
+    let out = dvk(&["disasm", img.to_str().unwrap(), "--base", "1000"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(
+        s.contains("001000  012700 001030        MOV #001030,R0"),
+        "{s}"
+    );
+    assert!(s.contains("BPL 001004"), "{s}");
+    let out = dvk(&["disasm", img.to_str().unwrap(), "--base", "1001"]);
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn bench_prints_figures() {
+    let out = dvk(&["bench", "--instructions", "200000", "--passes", "1"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(
+        s.contains("(a) ADD R3,R2 / SOB") && s.contains("MIPS"),
+        "{s}"
+    );
+    assert!(s.contains("(b) ADD (R3),R2"), "{s}");
+}
+
+#[test]
+fn unknown_option_is_rejected() {
+    let out = dvk(&["run", "--headless", "--frobnicate"]);
+    assert_eq!(out.status.code(), Some(2), "clap's usage error");
+    assert!(text(&out.stderr).contains("--frobnicate"));
+}
