@@ -85,6 +85,15 @@ pub struct RunArgs {
     /// The board's 50 Hz EVNT timer switch (vector 100).
     #[arg(long, value_enum, default_value_t)]
     clock: Switch,
+    /// At the end of the run, write the monitor picture (800x286, 1-bit) as a PNG.
+    #[arg(long, value_name = "FILE.png")]
+    screenshot: Option<PathBuf>,
+    /// At the end of the run, write the 16 KB of KGD video RAM.
+    #[arg(long, value_name = "FILE")]
+    kgd_dump: Option<PathBuf>,
+    /// At the end of the run, print the terminal's 24 text rows as UTF-8.
+    #[arg(long)]
+    screen_text: bool,
 }
 
 fn split_load(spec: &str) -> Result<(PathBuf, u16)> {
@@ -143,6 +152,8 @@ impl RunArgs {
             regs: self.regs,
             trace: self.trace.clone(),
             clock: self.clock == Switch::On,
+            screenshot: self.screenshot.clone(),
+            kgd_dump: self.kgd_dump.clone(),
         })
     }
 }
@@ -212,6 +223,12 @@ pub fn main(args: RunArgs) -> Result<i32> {
     }
     if cfg.regs {
         eprintln!("dvk: {}", m.regs_line());
+    }
+    if args.screen_text {
+        println!();
+        for row in m.terminal.text_rows() {
+            println!("{row}");
+        }
     }
     Ok(code)
 }

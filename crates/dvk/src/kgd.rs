@@ -39,6 +39,8 @@ pub struct Kgd {
     pub vram: Box<[u8; VRAM_SIZE]>,
     /// Bumped on every change that affects the picture, for redraw-on-change.
     pub generation: u64,
+    /// Lines whose bytes changed since the screen last looked.
+    dirty: [bool; HEIGHT],
 }
 
 impl std::fmt::Debug for Kgd {
@@ -69,6 +71,7 @@ impl Kgd {
             ct: 0,
             vram: Box::new([0; VRAM_SIZE]),
             generation: 0,
+            dirty: [true; HEIGHT],
         }
     }
 
@@ -101,15 +104,29 @@ impl Kgd {
                 }
             }
             2 => {
-                let b = &mut self.vram[self.ar as usize];
-                if *b != value as u8 {
-                    *b = value as u8;
+                let a = self.ar as usize;
+                if self.vram[a] != value as u8 {
+                    self.vram[a] = value as u8;
                     self.generation += 1;
+                    if let Some(d) = self.dirty.get_mut(a / LINE_BYTES) {
+                        *d = true;
+                    }
                 }
             }
             4 => self.ar = value & 0o37777,
             _ => self.ct = value & 0o37777,
         }
+    }
+
+    /// Which lines changed since the last call (all of them after a direct VRAM load).
+    pub fn take_dirty_lines(&mut self) -> [bool; HEIGHT] {
+        std::mem::replace(&mut self.dirty, [false; HEIGHT])
+    }
+
+    /// Marks every line changed, after VRAM was written directly.
+    pub fn mark_all_dirty(&mut self) {
+        self.dirty = [true; HEIGHT];
+        self.generation += 1;
     }
 
     /// Dot (x, y) with y counted from the top line, as the beam sees it.

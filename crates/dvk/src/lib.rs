@@ -4,10 +4,12 @@
 //! The window lives in the `cli` crate; everything here runs headless.
 
 pub mod board;
+pub mod files;
 pub mod kgd;
 pub mod loader;
 pub mod machine;
 pub mod run;
+pub mod screen;
 pub mod uart;
 
 pub use board::Board;

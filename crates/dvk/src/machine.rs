@@ -1,6 +1,7 @@
-//! `Machine`: the one entry type. It owns the CPU and the board and advances them together:
-//! the CPU runs a batch of instructions up to the nearest device event, then the devices
-//! whose time has come run, and the CPU is told to look at its interrupt lines again.
+//! `Machine`: the one entry type. It owns the CPU, the board and the KSM terminal on the
+//! console line, and advances them together: the CPU runs a batch of instructions up to
+//! the nearest device event, then the devices whose time has come run, and the CPU is told
+//! to look at its interrupt lines again.
 
 use crate::board::{Board, CPU_HZ};
 use pdp11::{Cpu, HaltPolicy, Stop};
@@ -12,6 +13,8 @@ pub struct Machine {
     pub cpu: Cpu,
     /// Memory and devices.
     pub board: Board,
+    /// The KSM terminal at the other end of the console line.
+    pub terminal: ksm::Terminal,
 }
 
 impl Machine {
@@ -63,6 +66,33 @@ impl Machine {
             }
             self.cpu.notify();
         }
+    }
+
+    /// Moves what the CPU sent on the console line to the terminal, and the terminal's
+    /// answers (ESC Z, ENQ) back to the receiver. Returns the bytes sent, for a host
+    /// console.
+    pub fn pump_console(&mut self) -> Vec<u8> {
+        let sent = std::mem::take(&mut self.board.uart.output);
+        if !sent.is_empty() {
+            self.terminal.feed_bytes(&sent);
+            let reply = self.terminal.take_reply();
+            if !reply.is_empty() {
+                self.board.uart.send_input(&reply);
+                self.cpu.notify();
+            }
+        }
+        sent
+    }
+
+    /// Queues keystrokes for the console receiver.
+    pub fn type_keys(&mut self, bytes: &[u8]) {
+        self.board.uart.send_input(bytes);
+        self.cpu.notify();
+    }
+
+    /// The composed monitor picture (800 x 286, one byte per pixel).
+    pub fn picture(&self) -> Vec<u8> {
+        crate::screen::compose(&self.board.kgd, &self.terminal, true)
     }
 
     /// Takes the stop reason, if the CPU stopped.

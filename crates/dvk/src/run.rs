@@ -75,6 +75,10 @@ pub struct RunConfig {
     pub trace: Option<PathBuf>,
     /// The 50 Hz EVNT clock (the board's timer switch; off by default, see `board`).
     pub clock: bool,
+    /// Write the monitor picture as a PNG at the end.
+    pub screenshot: Option<PathBuf>,
+    /// Write the 16 KB of KGD VRAM at the end.
+    pub kgd_dump: Option<PathBuf>,
 }
 
 /// Where the ROM comes from.
@@ -103,6 +107,8 @@ impl Default for RunConfig {
             regs: false,
             trace: None,
             clock: false,
+            screenshot: None,
+            kgd_dump: None,
         }
     }
 }
@@ -283,8 +289,7 @@ pub fn run(
     let exit = loop {
         if let Some(rx) = input {
             while let Ok(bytes) = rx.try_recv() {
-                m.board.uart.send_input(&bytes);
-                m.cpu.notify();
+                m.type_keys(&bytes);
             }
         }
         let slice_end = m.cpu.cycles.saturating_add(SLICE).min(limit);
@@ -295,7 +300,7 @@ pub fn run(
         if m.cpu.stop.is_some() {
             m.board.uart.drain();
         }
-        let fresh = std::mem::take(&mut m.board.uart.output);
+        let fresh = m.pump_console();
         if !fresh.is_empty() {
             let start = shown.len();
             match cfg.console {
@@ -331,6 +336,20 @@ pub fn run(
     };
     if let Some(t) = trace.as_mut() {
         let _ = t.flush();
+    }
+    let write = |path: &PathBuf, bytes: &[u8]| {
+        crate::files::write_atomic(path, bytes).map_err(|source| RunError::Io {
+            path: path.clone(),
+            source,
+        })
+    };
+    if let Some(p) = &cfg.screenshot {
+        let png =
+            crate::screen::png_bytes(&m.picture(), crate::screen::WIDTH, crate::screen::LINES);
+        write(p, &png)?;
+    }
+    if let Some(p) = &cfg.kgd_dump {
+        write(p, &m.board.kgd.vram[..])?;
     }
     Ok(Outcome {
         exit,
