@@ -1,11 +1,14 @@
 //! `dvk`: the DVK-3 emulator's command line.
 //!
-//! `dvk run --headless ...` runs without a window (scripts, tests, CI); `dvk disasm`
-//! disassembles a memory image; `dvk bench` measures the emulator's speed.
+//! `dvk run` opens the window (`--headless` runs without one: scripts, tests, CI);
+//! `dvk asm` assembles MACRO-11; `dvk disasm` disassembles a memory image; `dvk bench`
+//! measures the emulator's speed.
 
+mod asm;
 mod bench;
 mod disasm;
 mod run;
+mod window;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,19 +25,29 @@ struct Cli {
 enum Command {
     /// Run the machine (headless with --headless).
     Run(run::RunArgs),
+    /// Assemble MACRO-11 sources into an image, .LDA tape or .SAV file.
+    Asm(asm::AsmArgs),
     /// Disassemble a raw memory image in MACRO-11 syntax.
     Disasm(disasm::DisasmArgs),
     /// Run fixed workloads and print emulated MIPS and cycles per host second.
     Bench(bench::BenchArgs),
 }
 
+/// `dvk` with no subcommand is `dvk run` on its defaults.
+#[derive(Parser)]
+struct DefaultRun {
+    #[command(flatten)]
+    args: run::RunArgs,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Run(args)) => run::main(args),
+        Some(Command::Asm(args)) => asm::main(args),
         Some(Command::Disasm(args)) => disasm::main(args).map(|()| 0),
         Some(Command::Bench(args)) => bench::main(args).map(|()| 0),
-        None => run::main(run::RunArgs::default()),
+        None => run::main(DefaultRun::parse_from(["dvk"]).args),
     };
     match result {
         Ok(code) => ExitCode::from(code as u8),

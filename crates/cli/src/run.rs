@@ -9,6 +9,8 @@ use std::io::{IsTerminal, Read};
 use std::path::PathBuf;
 use std::sync::mpsc;
 
+use crate::window::{self, Phosphor, Speed, WindowOpts};
+
 #[derive(Clone, Copy, ValueEnum, Default, Debug)]
 enum ConsoleArg {
     /// KOI-7 (with SO/SI shifts) translated to UTF-8.
@@ -34,7 +36,7 @@ enum Switch {
 }
 
 /// Options of `dvk run`.
-#[derive(Args, Debug, Default)]
+#[derive(Args, Debug)]
 pub struct RunArgs {
     /// Run without a window: console on stdin/stdout.
     #[arg(long)]
@@ -94,6 +96,32 @@ pub struct RunArgs {
     /// At the end of the run, print the terminal's 24 text rows as UTF-8.
     #[arg(long)]
     screen_text: bool,
+    /// Window: real (8 MHz), max, or a percentage of real speed (e.g. 200).
+    #[arg(long, value_name = "real|max|PERCENT", default_value = "real")]
+    speed: String,
+    /// Window: integer scale (1 = 800x572).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=4))]
+    scale: u8,
+    /// Window: colour of the phosphor.
+    #[arg(long, value_enum, default_value_t)]
+    phosphor: Phosphor,
+    /// Run without a ROM (no built-in monitor).
+    #[arg(long, conflicts_with = "rom")]
+    no_rom: bool,
+}
+
+fn parse_speed(s: &str) -> Result<Speed> {
+    match s {
+        "real" => Ok(Speed::Percent(100)),
+        "max" => Ok(Speed::Max),
+        _ => {
+            let n = s.trim_end_matches('%');
+            match n.parse::<u32>() {
+                Ok(p) if (1..=100_000).contains(&p) => Ok(Speed::Percent(p)),
+                _ => bail!("--speed {s:?}: expected real, max or a percentage from 1 to 100000"),
+            }
+        }
+    }
 }
 
 fn split_load(spec: &str) -> Result<(PathBuf, u16)> {
@@ -135,7 +163,11 @@ impl RunArgs {
             loads,
             start,
             ps,
-            rom: self.rom.clone().map(RomSource::File),
+            rom: match (&self.rom, self.no_rom) {
+                (Some(path), _) => Some(RomSource::File(path.clone())),
+                (None, true) => None,
+                (None, false) => dvk_roms::get("monitor").map(|p| RomSource::Builtin(p.image)),
+            },
             boot_mode: self.boot_mode,
             until: self.until.clone(),
             max_cycles: self.max_cycles,
@@ -191,12 +223,16 @@ fn stdin_channel() -> Option<mpsc::Receiver<Vec<u8>>> {
 
 /// Runs `dvk run`; returns the process exit code.
 pub fn main(args: RunArgs) -> Result<i32> {
-    if !args.headless {
-        bail!(
-            "no window support in this build yet: use `dvk run --headless` (console on stdin/stdout)"
-        );
-    }
     let cfg = args.config()?;
+    if !args.headless {
+        let opts = WindowOpts {
+            speed: parse_speed(&args.speed)?,
+            scale: args.scale as usize,
+            phosphor: args.phosphor,
+        };
+        let m = dvk::run::prepare(&cfg).context("cannot start")?;
+        return window::run(m, opts);
+    }
     let input = stdin_channel();
     let mut stdout = std::io::stdout();
     let outcome = dvk::run::run(&cfg, &mut stdout, input.as_ref()).context("cannot start")?;

@@ -330,3 +330,153 @@ fn unknown_option_is_rejected() {
     assert_eq!(out.status.code(), Some(2), "clap's usage error");
     assert!(text(&out.stderr).contains("--frobnicate"));
 }
+
+#[test]
+fn asm_builds_image_lda_and_sav_and_the_lda_runs() {
+    let src = tmp("hello.mac");
+    std::fs::write(
+        &src,
+        b"\t.TITLE\tHELLO\n\t.ENABL\tLC\n\t.ASECT\n\t. = 1000\nSTART:\tMOV\t#MSG,R0\n1$:\tTSTB\t@#177564\n\tBPL\t1$\n\tMOVB\t(R0)+,@#177566\n\tTSTB\t(R0)\n\tBNE\t1$\n\tHALT\nMSG:\t.ASCIZ\t/Hi there/\n\t.END\tSTART\n",
+    )
+    .unwrap();
+    let s = src.to_str().unwrap();
+    let img = tmp("hello.img");
+    let lda = tmp("hello.lda");
+    let sav = tmp("hello.sav");
+    let lst = tmp("hello.lst");
+    let out = dvk(&[
+        "asm",
+        s,
+        "-o",
+        img.to_str().unwrap(),
+        "--listing",
+        lst.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let image = std::fs::read(&img).unwrap();
+    assert_eq!(
+        &image[..4],
+        &[0o300, 0o25, 0o24, 0o2],
+        "MOV #1024,R0 at 1000"
+    );
+    let listing = std::fs::read_to_string(&lst).unwrap();
+    assert!(
+        listing.contains("START") && listing.contains("MSG"),
+        "{listing}"
+    );
+    let out = dvk(&["asm", s, "-o", lda.to_str().unwrap(), "--format", "lda"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = dvk(&["asm", s, "-o", sav.to_str().unwrap(), "--format", "sav"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let savb = std::fs::read(&sav).unwrap();
+    assert_eq!(
+        u16::from_le_bytes([savb[0o40], savb[0o41]]),
+        0o1000,
+        "start address"
+    );
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--lda",
+        lda.to_str().unwrap(),
+        "--no-rom",
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "Hi there");
+}
+
+#[test]
+fn asm_errors_name_file_and_line() {
+    let src = tmp("bad.mac");
+    std::fs::write(&src, b"\tMOV\tR0\n\tBR\tNOWHERE\n").unwrap();
+    let lst = tmp("bad.lst");
+    let out = dvk(&[
+        "asm",
+        src.to_str().unwrap(),
+        "-o",
+        tmp("bad.img").to_str().unwrap(),
+        "--listing",
+        lst.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("bad.mac:1:"), "{err}");
+    assert!(err.contains("bad.mac:2:"), "{err}");
+    assert!(
+        lst.exists(),
+        "the listing is written even when assembly fails"
+    );
+    assert!(!tmp("bad.img").exists(), "no output on failure");
+    let out = dvk(&[
+        "asm",
+        "/nonexistent.mac",
+        "-o",
+        tmp("x.img").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("/nonexistent.mac"));
+}
+
+#[test]
+fn window_without_a_display_says_so_in_one_line() {
+    let out = Command::new(env!("CARGO_BIN_EXE_dvk"))
+        .args(["run", "--no-rom", "--start", "0"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("--headless"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn headless_screenshot_kgd_dump_and_screen_text() {
+    // Draw one byte through the KGD (graphics over text), print "OK", halt.
+    let src = tmp("kgd.mac");
+    std::fs::write(
+        &src,
+        b"\t.ASECT\n\t. = 1000\nSTART:\tMOV\t#100000,@#176640\n\tMOV\t#14250.,@#176644\n\tMOV\t#377,@#176642\n\tMOV\t#MSG,R0\n1$:\tTSTB\t@#177564\n\tBPL\t1$\n\tMOVB\t(R0)+,@#177566\n\tTSTB\t(R0)\n\tBNE\t1$\n\tHALT\nMSG:\t.ASCIZ\t/OK/\n\t.END\tSTART\n",
+    )
+    .unwrap();
+    let lda = tmp("kgd.lda");
+    let out = dvk(&[
+        "asm",
+        src.to_str().unwrap(),
+        "-o",
+        lda.to_str().unwrap(),
+        "--format",
+        "lda",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let png = tmp("shot.png");
+    let dump = tmp("vram.bin");
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--no-rom",
+        "--lda",
+        lda.to_str().unwrap(),
+        "--screenshot",
+        png.to_str().unwrap(),
+        "--kgd-dump",
+        dump.to_str().unwrap(),
+        "--screen-text",
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    let vram = std::fs::read(&dump).unwrap();
+    assert_eq!(vram.len(), 16384);
+    assert_eq!(vram[14250], 0o377);
+    assert_eq!(vram.iter().filter(|&&b| b != 0).count(), 1);
+    let (w, h, pixels) = dvk::screen::read_png(&std::fs::read(&png).unwrap()).unwrap();
+    assert_eq!((w, h), (800, 286));
+    // Byte 14250 = line 285, bytes 0: dots 0-7, pixels 0-15 of the bottom line.
+    assert!(pixels[285 * 800..285 * 800 + 16].iter().all(|&p| p == 1));
+    assert!(
+        text(&out.stdout).lines().any(|l| l == "OK"),
+        "{}",
+        text(&out.stdout)
+    );
+}

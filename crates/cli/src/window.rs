@@ -1,0 +1,280 @@
+//! The desktop window (minifb): the MS 6105 picture, the MS 7004 keyboard, real-time pacing.
+//!
+//! The window is a thin client of `Machine`: it runs one 50 Hz frame of emulated time
+//! (160,000 cycles at 8 MHz, scaled by the speed setting), moves console output to the
+//! terminal, and redraws the lines that changed. Each picture line is shown twice so that
+//! 800 x 286 keeps the monitor's proportions (800 x 572 at --scale 1).
+//!
+//! Host keys: characters come through the window's text input (so the host layout works),
+//! special keys are mapped to the KSM's: Enter, Backspace (rubout), Tab, Esc, arrows, F1-F4
+//! = PF1-PF4, keypad, F5 = РУС/ЛАТ. Emulator keys: F9 pause, F10 PNG screenshot,
+//! F12 turbo (unthrottled while toggled on).
+
+use anyhow::{Result, anyhow};
+use dvk::Machine;
+use dvk::board::CPU_HZ;
+use dvk::screen::{LINES, Screen, WIDTH};
+use ksm::{Key as KsmKey, KeypadKey};
+use minifb::{InputCallback, Key, KeyRepeat, Scale, ScaleMode, Window, WindowOptions};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+/// Emulation speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// Real time, scaled by a percentage.
+    Percent(u32),
+    /// As fast as the host allows.
+    Max,
+}
+
+/// Phosphor colours of the monitor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Default)]
+pub enum Phosphor {
+    /// White (the MS 6105).
+    #[default]
+    White,
+    /// Green.
+    Green,
+    /// Amber.
+    Amber,
+}
+
+impl Phosphor {
+    fn rgb(self) -> u32 {
+        match self {
+            Phosphor::White => 0x00e8_e8e8,
+            Phosphor::Green => 0x0033_ff66,
+            Phosphor::Amber => 0x00ff_b000,
+        }
+    }
+}
+
+/// Window settings.
+#[derive(Debug, Clone)]
+pub struct WindowOpts {
+    /// Speed.
+    pub speed: Speed,
+    /// Integer scale (1 = 800 x 572).
+    pub scale: usize,
+    /// Colour of lit dots.
+    pub phosphor: Phosphor,
+}
+
+struct TextInput(Rc<RefCell<Vec<char>>>);
+
+impl InputCallback for TextInput {
+    fn add_char(&mut self, uni_char: u32) {
+        if let Some(c) = char::from_u32(uni_char)
+            && !c.is_control()
+        {
+            self.0.borrow_mut().push(c);
+        }
+    }
+}
+
+fn special_key(k: Key) -> Option<KsmKey> {
+    Some(match k {
+        Key::Enter => KsmKey::Enter,
+        Key::Backspace => KsmKey::Backspace,
+        Key::Delete => KsmKey::Delete,
+        Key::Tab => KsmKey::Tab,
+        Key::Escape => KsmKey::Escape,
+        Key::Up => KsmKey::Up,
+        Key::Down => KsmKey::Down,
+        Key::Left => KsmKey::Left,
+        Key::Right => KsmKey::Right,
+        Key::F1 => KsmKey::Pf1,
+        Key::F2 => KsmKey::Pf2,
+        Key::F3 => KsmKey::Pf3,
+        Key::F4 => KsmKey::Pf4,
+        Key::F5 => KsmKey::RusLat,
+        Key::CapsLock => KsmKey::CapsLock,
+        Key::NumPad0 => KsmKey::Keypad(KeypadKey::Digit(0)),
+        Key::NumPad1 => KsmKey::Keypad(KeypadKey::Digit(1)),
+        Key::NumPad2 => KsmKey::Keypad(KeypadKey::Digit(2)),
+        Key::NumPad3 => KsmKey::Keypad(KeypadKey::Digit(3)),
+        Key::NumPad4 => KsmKey::Keypad(KeypadKey::Digit(4)),
+        Key::NumPad5 => KsmKey::Keypad(KeypadKey::Digit(5)),
+        Key::NumPad6 => KsmKey::Keypad(KeypadKey::Digit(6)),
+        Key::NumPad7 => KsmKey::Keypad(KeypadKey::Digit(7)),
+        Key::NumPad8 => KsmKey::Keypad(KeypadKey::Digit(8)),
+        Key::NumPad9 => KsmKey::Keypad(KeypadKey::Digit(9)),
+        Key::NumPadDot => KsmKey::Keypad(KeypadKey::Period),
+        Key::NumPadMinus => KsmKey::Keypad(KeypadKey::Minus),
+        Key::NumPadPlus => KsmKey::Keypad(KeypadKey::Comma),
+        Key::NumPadEnter => KsmKey::Keypad(KeypadKey::Enter),
+        _ => return None,
+    })
+}
+
+/// A letter key, for Ctrl combinations (the text input does not report them).
+fn letter(k: Key) -> Option<char> {
+    let idx = k as u32;
+    let a = Key::A as u32;
+    (a..=Key::Z as u32)
+        .contains(&idx)
+        .then(|| char::from(b'a' + (idx - a) as u8))
+}
+
+/// Copies the picture into the window buffer, each line twice, scaled.
+fn blit(pixels: &[u8], buf: &mut [u32], scale: usize, lit: u32) {
+    let w = WIDTH * scale;
+    for y in 0..LINES {
+        let src = &pixels[y * WIDTH..(y + 1) * WIDTH];
+        let first = y * 2 * scale;
+        let row = &mut buf[first * w..(first + 1) * w];
+        for (x, &p) in src.iter().enumerate() {
+            let c = if p != 0 { lit } else { 0 };
+            row[x * scale..(x + 1) * scale].fill(c);
+        }
+        for k in 1..2 * scale {
+            buf.copy_within(first * w..(first + 1) * w, (first + k) * w);
+        }
+    }
+}
+
+/// Opens the window and runs the machine until the window is closed. Returns the exit
+/// code (0).
+pub fn run(mut m: Machine, opts: WindowOpts) -> Result<i32> {
+    let (w, h) = (WIDTH * opts.scale, LINES * 2 * opts.scale);
+    let mut window = Window::new(
+        "DVK-3",
+        w,
+        h,
+        WindowOptions {
+            resize: true,
+            scale: Scale::X1,
+            scale_mode: ScaleMode::AspectRatioStretch,
+            ..WindowOptions::default()
+        },
+    )
+    .map_err(|e| {
+        anyhow!("cannot open a window ({e}); use `dvk run --headless` to run without a display")
+    })?;
+    let typed = Rc::new(RefCell::new(Vec::new()));
+    window.set_input_callback(Box::new(TextInput(typed.clone())));
+    let mut screen = Screen::new();
+    let mut buf = vec![0u32; w * h];
+    let frame = Duration::from_millis(20);
+    let frame_cycles = CPU_HZ / 50;
+    let mut paused = false;
+    let mut turbo = false;
+    let mut frames = 0u64;
+    let mut shots = 0u32;
+    let mut next = Instant::now();
+    let mut title_at = (Instant::now(), m.cpu.cycles);
+    let mut status = String::new();
+    while window.is_open() {
+        let shift = window.is_key_down(Key::LeftShift) || window.is_key_down(Key::RightShift);
+        let ctrl = window.is_key_down(Key::LeftCtrl) || window.is_key_down(Key::RightCtrl);
+        for k in window.get_keys_pressed(KeyRepeat::Yes) {
+            match k {
+                Key::F9 => paused = !paused,
+                Key::F12 => turbo = !turbo,
+                Key::F10 => {
+                    shots += 1;
+                    let name = format!("dvk-{shots:03}.png");
+                    let path = std::path::Path::new(&name);
+                    status = match dvk::screen::write_png(path, &m.picture(), WIDTH, LINES) {
+                        Ok(()) => format!("saved {name}"),
+                        Err(e) => format!("{name}: {e}"),
+                    };
+                }
+                _ => {
+                    let bytes = if let Some(key) = special_key(k) {
+                        m.terminal.press(key, shift, ctrl)
+                    } else if let (true, Some(c)) = (ctrl, letter(k)) {
+                        m.terminal.press(KsmKey::Char(c), shift, true)
+                    } else {
+                        Vec::new()
+                    };
+                    if !bytes.is_empty() {
+                        m.type_keys(&bytes);
+                    }
+                }
+            }
+        }
+        if !ctrl {
+            for c in typed.borrow_mut().drain(..) {
+                let bytes = m.terminal.press(KsmKey::Char(c), false, false);
+                m.type_keys(&bytes);
+            }
+        } else {
+            typed.borrow_mut().clear();
+        }
+        if !paused && m.cpu.stop.is_none() {
+            match (turbo, opts.speed) {
+                (false, Speed::Percent(p)) => m.run_for(frame_cycles * p as u64 / 100),
+                _ => {
+                    let until = Instant::now() + Duration::from_millis(16);
+                    while Instant::now() < until && m.cpu.stop.is_none() {
+                        m.run_for(frame_cycles);
+                    }
+                }
+            }
+            m.pump_console();
+            if let Some(stop) = m.cpu.stop {
+                status = format!("stopped: {}", stop.describe());
+                eprintln!("dvk: {status}");
+            }
+        }
+        frames += 1;
+        let blink = (frames / 25).is_multiple_of(2);
+        if screen.update(&mut m.board.kgd, &mut m.terminal, blink) {
+            blit(&screen.pixels, &mut buf, opts.scale, opts.phosphor.rgb());
+            window.update_with_buffer(&buf, w, h)?;
+        } else {
+            window.update();
+        }
+        if frames.is_multiple_of(25) {
+            let (t0, c0) = title_at;
+            let secs = t0.elapsed().as_secs_f64();
+            let pct = (m.cpu.cycles - c0) as f64 / secs / CPU_HZ as f64 * 100.0;
+            let state = if paused {
+                "paused".to_string()
+            } else {
+                format!("{pct:.0}%{}", if turbo { " turbo" } else { "" })
+            };
+            window.set_title(&format!("DVK-3 - {state} {status}"));
+            title_at = (Instant::now(), m.cpu.cycles);
+        }
+        let throttled = !turbo && opts.speed != Speed::Max;
+        next += frame;
+        let now = Instant::now();
+        if throttled && next > now {
+            std::thread::sleep(next - now);
+        } else if now > next + frame * 5 {
+            // Fell behind (or unthrottled): do not try to catch up in a burst.
+            next = now;
+        }
+    }
+    Ok(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blit_doubles_lines_and_scales() {
+        let mut pixels = vec![0u8; WIDTH * LINES];
+        pixels[WIDTH + 3] = 1;
+        let mut buf = vec![0u32; WIDTH * 2 * LINES * 2 * 2];
+        blit(&pixels, &mut buf, 2, 7);
+        let w = WIDTH * 2;
+        for y in 4..8 {
+            assert_eq!(&buf[y * w + 6..y * w + 8], &[7, 7]);
+            assert_eq!(buf[y * w + 5], 0);
+        }
+        assert_eq!(buf[3 * w + 6], 0);
+    }
+
+    #[test]
+    fn keys_map_to_the_ksm() {
+        assert_eq!(special_key(Key::F5), Some(KsmKey::RusLat));
+        assert_eq!(letter(Key::C), Some('c'));
+        assert_eq!(letter(Key::F1), None);
+    }
+}
