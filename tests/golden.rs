@@ -1,0 +1,125 @@
+//! Golden screens: the composed monitor picture (800 x 286, 1 bit) compared with PNGs in
+//! tests/golden/. A missing or different golden fails the test; `UPDATE_GOLDEN=1 cargo
+//! test --test golden` re-records them, on purpose only.
+
+use dvk::Machine;
+use dvk::screen::{LINES, WIDTH, png_bytes, read_png};
+use std::path::PathBuf;
+
+fn golden_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join(format!("{name}.png"))
+}
+
+fn check(name: &str, pixels: &[u8]) {
+    let path = golden_path(name);
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&path, png_bytes(pixels, WIDTH, LINES)).unwrap();
+        println!("re-recorded {}", path.display());
+        return;
+    }
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}; record it with UPDATE_GOLDEN=1 after checking the picture",
+            path.display()
+        )
+    });
+    let (w, h, want) = read_png(&bytes).unwrap();
+    assert_eq!((w, h), (WIDTH, LINES), "{name}: golden size");
+    if want != pixels {
+        let out = std::env::temp_dir().join(format!("{name}.actual.png"));
+        std::fs::write(&out, png_bytes(pixels, WIDTH, LINES)).unwrap();
+        let diff = want.iter().zip(pixels).filter(|(a, b)| a != b).count();
+        panic!(
+            "{name}: {diff} pixels differ from {}; actual picture in {}",
+            path.display(),
+            out.display()
+        );
+    }
+}
+
+/// A machine whose terminal has received `bytes`, with the KGD control register `cr`.
+fn screen(bytes: &[u8], cr: u16) -> Machine {
+    let mut m = Machine::new();
+    m.terminal.feed_bytes(bytes);
+    m.board.kgd.cr = cr;
+    m
+}
+
+#[test]
+fn text_latin() {
+    let m = screen(
+        b"\x1bH\x1bJThe quick brown fox jumps over the lazy dog 0123456789\r\n!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~\r\nDVK-3 KSM",
+        0,
+    );
+    check("text_latin", &m.picture());
+}
+
+#[test]
+fn text_cyrillic_after_so() {
+    let m = screen(b"\x1bH\x1bJ\x0eabwgdevz ABWGDEVZ\x0f Latin again\r\n\x0ek prohod\x0f", 0);
+    check("text_cyrillic", &m.picture());
+}
+
+#[test]
+fn text_cursor_addressing_and_erase() {
+    let mut bytes = b"\x1bH\x1bJ".to_vec();
+    for row in 0..24u8 {
+        bytes.extend_from_slice(&[0x1b, b'Y', 0o40 + row, 0o40 + row * 3]);
+        bytes.extend_from_slice(format!("row {row:02}").as_bytes());
+    }
+    // Erase to end of line on row 5 from column 17, and to end of screen from row 20.
+    bytes.extend_from_slice(&[0x1b, b'Y', 0o40 + 5, 0o40 + 17, 0x1b, b'K']);
+    bytes.extend_from_slice(&[0x1b, b'Y', 0o40 + 20, 0o40, 0x1b, b'J']);
+    let m = screen(&bytes, 0);
+    check("text_addressing", &m.picture());
+}
+
+#[test]
+fn text_graphics_set() {
+    let mut bytes = b"\x1bH\x1bJ\x1bF".to_vec();
+    bytes.extend(0o100..=0o137u8);
+    bytes.extend_from_slice(b"\x1bG normal");
+    let m = screen(&bytes, 0);
+    check("text_graphics_set", &m.picture());
+}
+
+/// A KGD test card: a border, a diagonal and a checkerboard block.
+fn kgd_pattern(m: &mut Machine) {
+    let v = &mut m.board.kgd.vram;
+    let mut set = |i: usize, j: usize| v[(285 - j) * 50 + i / 8] |= 1 << (i % 8);
+    for i in 0..400 {
+        set(i, 0);
+        set(i, 285);
+    }
+    for j in 0..286 {
+        set(0, j);
+        set(399, j);
+    }
+    for k in 0..286 {
+        set(k * 399 / 285, k);
+    }
+    for j in 100..164 {
+        for i in 150..214 {
+            if ((i / 8) + (j / 8)) % 2 == 0 {
+                set(i, j);
+            }
+        }
+    }
+    m.board.kgd.mark_all_dirty();
+}
+
+#[test]
+fn kgd_patterns_and_all_four_mixing_modes() {
+    for (cr, name) in [
+        (0o000000, "mix_text_only"),
+        (0o100000, "mix_graphics_over_text"),
+        (0o140000, "mix_graphics_only"),
+        (0o040000, "mix_blank"),
+    ] {
+        let mut m = screen(b"\x1bH\x1bJGraphics and text mixed on the MS 6105", cr);
+        kgd_pattern(&mut m);
+        check(name, &m.picture());
+    }
+}
