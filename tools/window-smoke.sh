@@ -5,7 +5,7 @@
 # Needs xvfb-run and xdotool (apt-get install xvfb xdotool). Usage: tools/window-smoke.sh [DVK]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-dvk=${1:-$here/../target/release/dvk}
+dvk=$(realpath "${1:-$here/../target/release/dvk}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
