@@ -14,7 +14,8 @@
 //! - Only PS bit 7 masks EVNT and VIRQ; priority bits 5-6 do not.
 //! - A bus error raised before the next successful instruction fetch after another bus
 //!   error, or one raised while pushing a trap frame, is a double bus error: HALT vector 174.
-//! - RTT and STEP suppress the T-bit check before the next instruction.
+//! - STEP, and an RTT whose popped PS has T, skip the trap and interrupt check before the
+//!   next instruction (UKNCBTL's `m_stepmode`).
 //!
 //! The run loop never polls devices per instruction. The CPU re-reads the bus's interrupt
 //! state only when something may have changed it: an access to the I/O page (160000 and
@@ -260,15 +261,24 @@ impl Cpu {
             }
             if self.attention {
                 limit = limit.min(bus.next_event());
+                let skipping_trace = self.skip_trace;
                 self.service(bus);
                 if self.stop.is_some() {
                     return;
                 }
-                if self.waiting {
-                    // Nothing happens until an event: jump to it.
-                    self.cycles = self.cycles.max(limit);
-                    return;
+                if skipping_trace && !self.waiting {
+                    // After RTT or STEP exactly one instruction runs before the T bit is
+                    // checked again (as in `step`); `service` left `attention` set for
+                    // the check after it.
+                    self.step_instruction(bus);
                 }
+            }
+            // Checked outside the `attention` branch: a run that starts in WAIT (the
+            // previous run returned right after WAIT) must not execute instructions.
+            if self.waiting {
+                // Nothing happens until an event: jump to it.
+                self.cycles = self.cycles.max(limit.min(bus.next_event()));
+                return;
             }
             // The hot loop: only an instruction that raises `attention` leaves it early.
             while self.cycles < limit && !self.attention {
@@ -283,6 +293,10 @@ impl Cpu {
     /// Executes exactly one instruction (or one trap/interrupt entry), for the debugger
     /// and the tracer. Returns false if the CPU is waiting or stopped.
     pub fn step<B: Bus>(&mut self, bus: &mut B) -> bool {
+        // A stopped CPU must not take the interrupt or trap that `service` would find.
+        if self.stop.is_some() {
+            return false;
+        }
         if self.attention {
             let before = self.cycles;
             self.service(bus);
@@ -362,6 +376,12 @@ impl Cpu {
 
     /// Handles a fault raised inside an instruction.
     pub(crate) fn fault<B: Bus>(&mut self, bus: &mut B, f: Fault) {
+        // A reserved opcode or a bus error only raises a request in UKNCBTL: its
+        // instruction cycle (1) passes, then the trap entry costs 156 + 1 (hardware.md
+        // §1.6, "every interrupt or trap entry 156"), 158 in all.
+        if f != Fault::Illegal {
+            self.cycles += timing::cost(timing::BARE) as u64;
+        }
         self.cycles += timing::cost(timing::EMT) as u64;
         match f {
             Fault::Bus => {
@@ -398,8 +418,11 @@ impl Cpu {
             let sp = sp.wrapping_sub(2);
             self.r[6] = sp;
             bus.write_word(sp, old_pc, false, now)?;
+            // A device may supply any word as its vector: wrap, and drop bit 0 as for any
+            // word access (hardware.md §1.4).
+            let vector = vector & !1;
             let pc = bus.read_word(vector, false, now)?;
-            let ps = bus.read_word(vector + 2, false, now)?;
+            let ps = bus.read_word(vector.wrapping_add(2), false, now)?;
             self.r[7] = pc;
             self.ps = ps & 0o377;
             Ok(())

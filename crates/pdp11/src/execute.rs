@@ -518,7 +518,8 @@ impl Cpu {
                 }
             }
             Op::Fis => {
-                self.charge(timing::BARE);
+                // UKNCBTL serves the FIS request in the same cycle as the instruction
+                // (156 + 1); the reserved-instruction path is charged by `fault`.
                 if bus.sel() & 0o200 != 0 {
                     return Err(Fault::Reserved);
                 }
@@ -604,7 +605,12 @@ impl Cpu {
             Op::Rti => self.return_from_interrupt(bus)?,
             Op::Rtt => {
                 self.return_from_interrupt(bus)?;
-                self.set_skip_trace();
+                // UKNCBTL (hardware.md §1.1 [UKN]) skips the next trap/interrupt check
+                // only when the popped PS has T; without T, a pending interrupt is taken
+                // at once.
+                if self.ps & psw::T != 0 {
+                    self.set_skip_trace();
+                }
             }
             Op::Reset => {
                 self.charge(timing::RESET);
@@ -680,10 +686,7 @@ impl Cpu {
                 self.op30();
                 self.charge(timing::BARE);
             }
-            Op::Reserved => {
-                self.charge(timing::BARE);
-                return Err(Fault::Reserved);
-            }
+            Op::Reserved => return Err(Fault::Reserved),
         }
         Ok(())
     }

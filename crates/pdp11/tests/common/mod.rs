@@ -1,6 +1,7 @@
 //! A tiny bus for CPU tests: 64 KB of USER RAM with an I/O hole at 160000 and up (bus
 //! error), HALT space with RAM at 160000-177777 and a ROM-like RAM at 140000-157777,
-//! no devices. It counts reads and writes so tests can see the VM2's bus cycles.
+//! no devices (`open_io` turns the USER hole into RAM). It counts reads and writes so tests
+//! can see the VM2's bus cycles.
 
 #![allow(dead_code)]
 
@@ -15,6 +16,8 @@ pub struct TestBus {
     pub acked: Vec<u16>,
     pub resets: usize,
     pub sel: u16,
+    /// Makes USER addresses 160000-177777 plain RAM instead of a bus-error hole.
+    pub open_io: bool,
 }
 
 impl TestBus {
@@ -28,11 +31,16 @@ impl TestBus {
             acked: Vec::new(),
             resets: 0,
             sel: 0o140001,
+            open_io: false,
         }
     }
 
     fn ok(&self, addr: u16, halt: bool) -> Result<(), BusError> {
-        let fine = if halt { addr >= 0o140000 } else { addr < 0o160000 };
+        let fine = if halt {
+            addr >= 0o140000
+        } else {
+            addr < 0o160000 || self.open_io
+        };
         if fine { Ok(()) } else { Err(BusError { addr }) }
     }
 
@@ -55,11 +63,51 @@ impl TestBus {
         u16::from_le_bytes([self.user[a], self.user[a + 1]])
     }
 
+    pub fn hr(&self, addr: u16) -> u16 {
+        let a = addr as usize;
+        u16::from_le_bytes([self.halt[a], self.halt[a + 1]])
+    }
+
     /// Places `code` at `addr` in USER space.
     pub fn code(&mut self, addr: u16, code: &[u16]) {
         for (i, &w) in code.iter().enumerate() {
             self.w(addr + 2 * i as u16, w);
         }
+    }
+
+    /// Places `code` at `addr` in HALT space.
+    pub fn hcode(&mut self, addr: u16, code: &[u16]) {
+        for (i, &w) in code.iter().enumerate() {
+            self.hw(addr + 2 * i as u16, w);
+        }
+    }
+
+    /// Sets the USER-mode vector at `vector` to `pc`, `ps`.
+    pub fn vector(&mut self, vector: u16, pc: u16, ps: u16) {
+        self.w(vector, pc);
+        self.w(vector + 2, ps);
+    }
+
+    /// Sets the HALT-mode vector `vector` (relative to the SEL base) to `pc`, `ps`.
+    pub fn halt_vector(&mut self, vector: u16, pc: u16, ps: u16) {
+        let base = (self.sel & 0o177400) | vector;
+        self.hw(base, pc);
+        self.hw(base + 2, ps);
+    }
+
+    /// Fills USER words `from..to` with `v`.
+    pub fn fill(&mut self, from: u16, to: u16, v: u16) {
+        let mut a = from;
+        while a < to {
+            self.w(a, v);
+            a += 2;
+        }
+    }
+
+    /// Clears the access counters.
+    pub fn clear_counts(&mut self) {
+        self.reads = 0;
+        self.writes = 0;
     }
 }
 
@@ -115,6 +163,24 @@ pub fn setup(code: &[u16], ps: u16) -> (Cpu, TestBus) {
     cpu.r[6] = 0o1000;
     cpu.start_user(0o2000, ps);
     (cpu, bus)
+}
+
+/// The condition codes N Z V C of the PS.
+pub fn nzvc(cpu: &Cpu) -> u16 {
+    cpu.ps & 0o17
+}
+
+/// Runs `code` at 2000 for one instruction with `ps`, after `prep` has set up the CPU and
+/// bus. Returns the CPU, the bus and the cycles the instruction cost.
+pub fn one(
+    code: &[u16],
+    ps: u16,
+    prep: impl FnOnce(&mut Cpu, &mut TestBus),
+) -> (Cpu, TestBus, u64) {
+    let (mut cpu, mut bus) = setup(code, ps);
+    prep(&mut cpu, &mut bus);
+    let c = step(&mut cpu, &mut bus);
+    (cpu, bus, c)
 }
 
 /// Executes one instruction and returns the cycles it cost.
