@@ -1,7 +1,8 @@
 //! `dvk bench`: fixed workloads, emulated MIPS and emulated cycles per host second.
 //!
 //! (a) `ADD R3,R2 / SOB R0,.-2` register loop; (b) `ADD (R3),R2 / MOV R2,(R4) / SOB R0`
-//! memory loop; (c) the 791401 factory test for N passes, when ../shared is present.
+//! memory loop; (c) the 791401 factory test for N passes, when ../shared is present;
+//! (d) the guest graphics kernel's LINE: emulated cycles per dot and vectors per second.
 //! Cycle counting is always on: it is part of every instruction.
 
 use anyhow::Result;
@@ -120,5 +121,7 @@ pub fn main(args: BenchArgs) -> Result<()> {
             "(c) 791401: skipped, ../shared/testroms/791401.bin not found (--testrom FILE)"
         ),
     }
+    println!("(d) guest graphics kernel LINE (roms/gk), emulated cycles at 8 MHz:");
+    print!("{}", crate::demo::gk_bench()?);
     Ok(())
 }

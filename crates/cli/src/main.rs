@@ -6,6 +6,7 @@
 
 mod asm;
 mod bench;
+mod demo;
 mod disasm;
 mod run;
 mod window;
@@ -31,6 +32,31 @@ enum Command {
     Disasm(disasm::DisasmArgs),
     /// Run fixed workloads and print emulated MIPS and cycles per host second.
     Bench(bench::BenchArgs),
+    /// Run a demonstration program (gk: the graphics kernel).
+    Demo(DemoArgs),
+}
+
+#[derive(Clone, Copy, clap::ValueEnum, Debug)]
+enum DemoName {
+    /// The graphics kernel: test card, XOR-erase animation, function graph, surface.
+    Gk,
+}
+
+/// Options of `dvk demo`.
+#[derive(clap::Args, Debug)]
+struct DemoArgs {
+    /// Which demonstration.
+    #[arg(value_enum)]
+    name: DemoName,
+    /// Run without a window for --seconds of emulated time.
+    #[arg(long)]
+    headless: bool,
+    /// Emulated seconds of a headless run.
+    #[arg(long, default_value_t = demo::DEMO_SECONDS)]
+    seconds: f64,
+    /// Headless: write the final picture as a PNG.
+    #[arg(long, value_name = "FILE.png")]
+    screenshot: Option<std::path::PathBuf>,
 }
 
 /// `dvk` with no subcommand is `dvk run` on its defaults.
@@ -47,6 +73,14 @@ fn main() -> ExitCode {
         Some(Command::Asm(args)) => asm::main(args),
         Some(Command::Disasm(args)) => disasm::main(args).map(|()| 0),
         Some(Command::Bench(args)) => bench::main(args).map(|()| 0),
+        Some(Command::Demo(args)) => match args.name {
+            DemoName::Gk => demo::gk_demo_with(
+                args.headless,
+                args.seconds,
+                args.screenshot.as_deref(),
+                demo::default_window(),
+            ),
+        },
         None => run::main(DefaultRun::parse_from(["dvk"]).args),
     };
     match result {

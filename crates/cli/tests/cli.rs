@@ -3,12 +3,52 @@
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 
+/// Runs `dvk` with `args`; a run that takes longer than a minute is killed and fails the
+/// test, so a regression cannot hang the suite.
 fn dvk(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dvk"))
-        .args(args)
+    run_with_timeout(Command::new(env!("CARGO_BIN_EXE_dvk")).args(args))
+}
+
+fn run_with_timeout(cmd: &mut Command) -> Output {
+    let mut child = cmd
         .stdin(Stdio::null())
-        .output()
-        .expect("dvk runs")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("dvk runs");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    // Read the pipes on threads so a chatty child cannot block on a full pipe.
+    let mut out = child.stdout.take().unwrap();
+    let mut err = child.stderr.take().unwrap();
+    let t_out = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        std::io::Read::read_to_end(&mut out, &mut v).ok();
+        v
+    });
+    let t_err = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        std::io::Read::read_to_end(&mut err, &mut v).ok();
+        v
+    });
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if std::time::Instant::now() > deadline {
+            child.kill().ok();
+            child.wait().ok();
+            panic!(
+                "dvk {:?} did not finish within 60 s",
+                cmd.get_args().collect::<Vec<_>>()
+            );
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    Output {
+        status,
+        stdout: t_out.join().unwrap(),
+        stderr: t_err.join().unwrap(),
+    }
 }
 
 fn shared() -> Option<PathBuf> {
@@ -17,7 +57,8 @@ fn shared() -> Option<PathBuf> {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dvk-cli-test-{}", std::process::id()));
+    let dir =
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
@@ -52,6 +93,7 @@ fn headless_run_prints_and_halts_with_exit_3() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         &spec,
         "--start",
@@ -75,6 +117,7 @@ fn until_stops_with_exit_0_and_max_cycles_with_exit_2() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         &spec,
         "--start",
@@ -86,6 +129,7 @@ fn until_stops_with_exit_0_and_max_cycles_with_exit_2() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         &spec,
         "--start",
@@ -115,6 +159,7 @@ fn typed_keys_reach_the_program() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         &spec,
         "--start",
@@ -160,7 +205,11 @@ fn bad_input_gets_one_line_errors_and_exit_1() {
         ),
     ];
     for (extra, expect) in cases {
-        let mut args = vec!["run".to_string(), "--headless".to_string()];
+        let mut args = vec![
+            "run".to_string(),
+            "--headless".to_string(),
+            "--no-rom".to_string(),
+        ];
         args.extend(extra.clone());
         let argv: Vec<&str> = args.iter().map(String::as_str).collect();
         let out = dvk(&argv);
@@ -185,7 +234,13 @@ fn malformed_lda_and_oversized_image_are_reported() {
     let lda = tmp("bad.lda");
     // One block at 1000 with 2 data bytes and a wrong checksum.
     std::fs::write(&lda, [1u8, 0, 8, 0, 0, 2, 1, 2, 0o77]).unwrap();
-    let out = dvk(&["run", "--headless", "--lda", lda.to_str().unwrap()]);
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--no-rom",
+        "--lda",
+        lda.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(err.contains("bad.lda") && err.contains("checksum"), "{err}");
@@ -194,6 +249,7 @@ fn malformed_lda_and_oversized_image_are_reported() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         big.to_str().unwrap(),
         "--start",
@@ -219,7 +275,13 @@ fn lda_start_address_is_used() {
     tape.push(sum.wrapping_neg());
     let lda = tmp("halt.lda");
     std::fs::write(&lda, tape).unwrap();
-    let out = dvk(&["run", "--headless", "--lda", lda.to_str().unwrap()]);
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--no-rom",
+        "--lda",
+        lda.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("PC=001002"));
 }
@@ -233,10 +295,13 @@ fn trace_writes_one_line_per_instruction() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         &spec,
         "--start",
         "1000",
+        "--max-cycles",
+        "100000",
         "--trace",
         trace.to_str().unwrap(),
     ]);
@@ -257,6 +322,7 @@ fn factory_test_791401_passes_from_the_command_line() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         rom.to_str().unwrap(),
         "--start",
@@ -284,6 +350,7 @@ fn console_utf8_translates_koi7() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--load",
         rom.to_str().unwrap(),
         "--start",
@@ -326,7 +393,7 @@ fn bench_prints_figures() {
 
 #[test]
 fn unknown_option_is_rejected() {
-    let out = dvk(&["run", "--headless", "--frobnicate"]);
+    let out = dvk(&["run", "--headless", "--no-rom", "--frobnicate"]);
     assert_eq!(out.status.code(), Some(2), "clap's usage error");
     assert!(text(&out.stderr).contains("--frobnicate"));
 }
@@ -377,9 +444,9 @@ fn asm_builds_image_lda_and_sav_and_the_lda_runs() {
     let out = dvk(&[
         "run",
         "--headless",
+        "--no-rom",
         "--lda",
         lda.to_str().unwrap(),
-        "--no-rom",
     ]);
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     assert_eq!(text(&out.stdout), "Hi there");
@@ -419,13 +486,12 @@ fn asm_errors_name_file_and_line() {
 
 #[test]
 fn window_without_a_display_says_so_in_one_line() {
-    let out = Command::new(env!("CARGO_BIN_EXE_dvk"))
-        .args(["run", "--no-rom", "--start", "0"])
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
+    let out = run_with_timeout(
+        Command::new(env!("CARGO_BIN_EXE_dvk"))
+            .args(["run", "--no-rom", "--start", "0"])
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY"),
+    );
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(err.contains("--headless"), "{err}");
@@ -478,5 +544,60 @@ fn headless_screenshot_kgd_dump_and_screen_text() {
         text(&out.stdout).lines().any(|l| l == "OK"),
         "{}",
         text(&out.stdout)
+    );
+}
+
+#[test]
+fn default_machine_boots_the_builtin_monitor_to_its_prompt() {
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--until",
+        "@",
+        "--max-cycles",
+        "20000000",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).ends_with('@'), "{:?}", text(&out.stdout));
+}
+
+#[test]
+fn monitor_session_examines_deposits_and_runs() {
+    // Deposit MOV #101,R0 ... a program that prints 'A' and halts, then run it with G.
+    let typed = "1000/12700\n101\n105737\n177564\n100375\n110037\n177566\n0\r1000G";
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--type",
+        &typed.replace('\n', "\\n").replace('\r', "\\r"),
+        "--until",
+        "001020",
+        "--max-cycles",
+        "200000000",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(s.contains("1000/000000"), "{s:?}");
+    assert!(s.contains('A'), "{s:?}");
+}
+
+#[test]
+fn demo_gk_headless_writes_a_picture() {
+    let png = tmp("demo.png");
+    let out = dvk(&[
+        "demo",
+        "gk",
+        "--headless",
+        "--seconds",
+        "3",
+        "--screenshot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let (w, h, pixels) = dvk::screen::read_png(&std::fs::read(&png).unwrap()).unwrap();
+    assert_eq!((w, h), (800, 286));
+    assert!(
+        pixels.iter().filter(|&&p| p != 0).count() > 1000,
+        "the test card is drawn"
     );
 }

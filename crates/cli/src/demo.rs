@@ -1,0 +1,248 @@
+//! `dvk demo gk`: the graphics kernel demonstration (roms/gkdemo), in the window or
+//! headless, and the benchmark of the guest `LINE` routine (roms/gk/gk.mac).
+//!
+//! Both programs are bare-metal guests assembled into `dvk_roms` at build time. The demo
+//! waits on the 50 Hz EVNT clock between frames (hardware.md 3.2: vector 100, masked by PS
+//! bit 7 only), so the machine is built with the board's timer switch on; it starts in USER
+//! mode at the program's `.END` address with PS = 0 (the program sets its own vector and
+//! priority too). The CPU clock is the board's 8 MHz (hardware.md 1.5, UNCONFIRMED for real
+//! hardware), so "emulated seconds" and "vectors per second" are at 8 MHz.
+
+use crate::window::{self, Phosphor, Speed, WindowOpts};
+use anyhow::{Context, Result, anyhow, bail};
+use dvk::Machine;
+use dvk::board::CPU_HZ;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Emulated seconds a headless run lasts by default: the test card (2 s), the XOR
+/// animation and the drawing of the graph and the surface are over by then, and the last
+/// picture is on the screen (it stays for 10 s before the cycle restarts).
+pub const DEMO_SECONDS: f64 = 17.0;
+
+/// The window settings `gk_demo` uses: real time, scale 1, white phosphor.
+pub fn default_window() -> WindowOpts {
+    WindowOpts {
+        speed: Speed::Percent(100),
+        scale: 1,
+        phosphor: Phosphor::White,
+    }
+}
+
+/// A machine with `program` from `dvk_roms` loaded at its base address and started at its
+/// `.END` address in USER mode with PS = `ps`. HALT stops the run (no ROM is fitted).
+fn machine_for(program: &str, clock: bool, ps: u16) -> Result<Machine> {
+    let p = dvk_roms::get(program)
+        .ok_or_else(|| anyhow!("guest program {program} is not built into dvk_roms"))?;
+    let start = p
+        .start
+        .ok_or_else(|| anyhow!("guest program {program} has no .END start address"))?;
+    let mut m = Machine::new();
+    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base)
+        .with_context(|| format!("loading guest program {program}"))?;
+    m.board.clock_enabled = clock;
+    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
+    m.cpu.start_user(start, ps);
+    Ok(m)
+}
+
+/// The demonstration machine, ready to run: roms/gkdemo loaded, EVNT clock on.
+pub fn gk_demo_machine() -> Result<Machine> {
+    machine_for("gkdemo", true, 0)
+}
+
+/// `dvk demo gk` in full: `seconds` of emulated time when `headless`, the window with
+/// `opts` otherwise. A screenshot is only taken headless (in the window, F10 takes one).
+pub fn gk_demo_with(
+    headless: bool,
+    seconds: f64,
+    screenshot: Option<&Path>,
+    opts: WindowOpts,
+) -> Result<i32> {
+    let mut m = gk_demo_machine()?;
+    if !headless {
+        if screenshot.is_some() {
+            bail!("a screenshot file needs --headless (in the window, F10 writes one)");
+        }
+        return window::run(m, opts);
+    }
+    if !(seconds.is_finite() && seconds >= 0.0) {
+        bail!("demo run time {seconds} s: give a number of seconds >= 0");
+    }
+    m.run_for((seconds * CPU_HZ as f64) as u64);
+    if let Some(stop) = m.take_stop() {
+        bail!(
+            "the demo program stopped after {:.2} emulated s: {}; {}",
+            m.seconds(),
+            stop.describe(),
+            m.regs_line()
+        );
+    }
+    if let Some(path) = screenshot {
+        dvk::screen::write_png(path, &m.picture(), dvk::screen::WIDTH, dvk::screen::LINES)
+            .with_context(|| format!("writing the screenshot {}", path.display()))?;
+    }
+    Ok(0)
+}
+
+/// Parameter block of roms/gk/gk.mac (its header): BN, BMODE, the first vector, the deltas.
+const BENCH_PARAMS: u16 = 0o1002;
+
+/// One benchmark workload: `n` vectors starting at `v`, moving by `d` after each.
+struct Workload {
+    name: &'static str,
+    n: u16,
+    v: [i16; 4],
+    d: [i16; 4],
+}
+
+/// Cycles the benchmark program takes for `n` vectors of the workload.
+fn bench_cycles(w: &Workload, n: u16) -> Result<u64> {
+    let mut m = machine_for("gk", false, 0o340)?;
+    let mut words = vec![n, 1];
+    words.extend(w.v.iter().chain(&w.d).map(|&x| x as u16));
+    for (k, word) in words.iter().enumerate() {
+        let a = BENCH_PARAMS as usize + 2 * k;
+        m.board.mem[a..a + 2].copy_from_slice(&word.to_le_bytes());
+    }
+    m.run_until(u64::MAX / 2);
+    match m.take_stop() {
+        Some(pdp11::Stop::HaltMode { vector: 0o170, .. }) => Ok(m.cpu.cycles),
+        other => bail!(
+            "benchmark program gk did not end with HALT ({other:?}); {}",
+            m.regs_line()
+        ),
+    }
+}
+
+/// Dots the workload's vectors draw: every workload keeps its vectors on the screen, where
+/// a vector has max(|dx|, |dy|) + 1 dots (the LINE rule of crates/gk).
+fn workload_dots(w: &Workload) -> Result<u64> {
+    let mut v = w.v;
+    let mut dots = 0u64;
+    for _ in 0..w.n {
+        if v.iter().step_by(2).any(|&i| !(0..400).contains(&i))
+            || v.iter().skip(1).step_by(2).any(|&j| !(0..286).contains(&j))
+        {
+            bail!(
+                "benchmark workload {}: vector {v:?} leaves the screen",
+                w.name
+            );
+        }
+        let (dx, dy) = ((v[2] - v[0]).unsigned_abs(), (v[3] - v[1]).unsigned_abs());
+        dots += u64::from(dx.max(dy)) + 1;
+        for (c, d) in v.iter_mut().zip(w.d) {
+            *c += d;
+        }
+    }
+    Ok(dots)
+}
+
+/// Measures the guest `LINE` (roms/gk/gk.mac) on long and short vectors and returns the
+/// figures as printable lines: emulated cycles per vector and per dot, and vectors and dots
+/// per emulated second at 8 MHz. The cost of an empty run of the program (set-up, no
+/// vector) is subtracted; the figures include the `GKCALL` and the program's four `ADD`s
+/// per vector.
+pub fn gk_bench() -> Result<String> {
+    let workloads = [
+        Workload {
+            name: "long, x major (0,j)-(399,285-j), 400 dots",
+            n: 200,
+            v: [0, 0, 399, 285],
+            d: [0, 1, 0, -1],
+        },
+        Workload {
+            name: "long, y major (i,0)-(399-i,285), 286 dots",
+            n: 50,
+            v: [150, 0, 249, 285],
+            d: [1, 0, -1, 0],
+        },
+        Workload {
+            name: "short, 10 dots (i,100)-(i+9,103)",
+            n: 2000,
+            v: [0, 100, 9, 103],
+            d: [0, 0, 0, 0],
+        },
+        Workload {
+            name: "short, 10 dots steep (i,100)-(i+3,109)",
+            n: 2000,
+            v: [0, 100, 3, 109],
+            d: [0, 0, 0, 0],
+        },
+    ];
+    let mut out = String::from(
+        "guest LINE (roms/gk), emulated K1801VM2 cycles at 8 MHz, call overhead included\n",
+    );
+    for w in &workloads {
+        let base = bench_cycles(w, 0)?;
+        let cycles = bench_cycles(w, w.n)? - base;
+        let dots = workload_dots(w)?;
+        let per_vector = cycles as f64 / w.n as f64;
+        let seconds = cycles as f64 / CPU_HZ as f64;
+        let _ = writeln!(
+            out,
+            "{:<44} {:>5} vectors {:>7} dots  {:>8.0} cycles/vector  {:>6.1} cycles/dot  {:>7.1} vectors/s  {:>7.0} dots/s",
+            w.name,
+            w.n,
+            dots,
+            per_vector,
+            cycles as f64 / dots as f64,
+            w.n as f64 / seconds,
+            dots as f64 / seconds,
+        );
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Address of the demo's PHASE word (roms/gkdemo/gkdemo.mac): 1 test card, 2 XOR
+    /// animation, 3 drawing the graph and surface, 4 the last picture complete.
+    const DEMO_PHASE: usize = 0o1002;
+
+    fn gk_demo_phase(m: &Machine) -> u16 {
+        u16::from_le_bytes([m.board.mem[DEMO_PHASE], m.board.mem[DEMO_PHASE + 1]])
+    }
+
+    #[test]
+    fn headless_demo_goes_through_its_phases() {
+        let mut m = gk_demo_machine().unwrap();
+        m.run_for(CPU_HZ);
+        assert_eq!(gk_demo_phase(&m), 1, "test card");
+        assert_eq!(m.board.kgd.cr, 0o140000, "graphics shown, text hidden");
+        let lit: u32 = m.board.kgd.vram.iter().map(|b| b.count_ones()).sum();
+        assert!(lit > 3000, "test card drawn ({lit} dots)");
+        m.run_for(CPU_HZ * 3);
+        assert_eq!(gk_demo_phase(&m), 2, "XOR animation");
+        m.run_until((DEMO_SECONDS * CPU_HZ as f64) as u64);
+        assert!(m.take_stop().is_none(), "{}", m.regs_line());
+        assert_eq!(
+            gk_demo_phase(&m),
+            4,
+            "last picture complete at DEMO_SECONDS"
+        );
+    }
+
+    #[test]
+    fn headless_demo_writes_a_png() {
+        let path = std::env::temp_dir().join(format!("gkdemo-{}.png", std::process::id()));
+        assert_eq!(
+            gk_demo_with(true, 1.0, Some(&path), default_window()).unwrap(),
+            0
+        );
+        let png = std::fs::read(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        let (w, h, pixels) = dvk::screen::read_png(&png).unwrap();
+        assert_eq!((w, h), (dvk::screen::WIDTH, dvk::screen::LINES));
+        assert!(pixels.iter().any(|&p| p != 0));
+    }
+
+    #[test]
+    fn bench_reports_every_workload() {
+        let text = gk_bench().unwrap();
+        assert_eq!(text.lines().count(), 5, "{text}");
+        assert!(text.contains("cycles/dot"), "{text}");
+    }
+}
