@@ -58,7 +58,10 @@ fn text_latin() {
 
 #[test]
 fn text_cyrillic_after_so() {
-    let m = screen(b"\x1bH\x1bJ\x0eabwgdevz ABWGDEVZ\x0f Latin again\r\n\x0ek prohod\x0f", 0);
+    let m = screen(
+        b"\x1bH\x1bJ\x0eabwgdevz ABWGDEVZ\x0f Latin again\r\n\x0ek prohod\x0f",
+        0,
+    );
     check("text_cyrillic", &m.picture());
 }
 
