@@ -601,3 +601,74 @@ fn demo_gk_headless_writes_a_picture() {
         "the test card is drawn"
     );
 }
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+#[test]
+fn asm_assembles_the_monitor_rom_with_a_listing() {
+    let src = repo().join("roms/monitor/monitor.mac");
+    let img = tmp("monitor.bin");
+    let lst = tmp("monitor.lst");
+    let out = dvk(&[
+        "asm",
+        src.to_str().unwrap(),
+        "-o",
+        img.to_str().unwrap(),
+        "--listing",
+        lst.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let image = std::fs::read(&img).unwrap();
+    assert_eq!(image.len(), 8192, "the 8 KB HALT-mode ROM");
+    assert_eq!(
+        u16::from_le_bytes([image[0], image[1]]),
+        0o140300,
+        "power-up PC"
+    );
+    let listing = std::fs::read_to_string(&lst).unwrap();
+    assert!(listing.contains("POWER"), "symbols in the symbol table");
+}
+
+#[test]
+fn runner_starts_a_macro11_program_that_calls_the_graphics_kernel() {
+    let src = repo().join("roms/gkdemo/gkdemo.mac");
+    let lda = tmp("gkdemo.lda");
+    let out = dvk(&[
+        "asm",
+        src.to_str().unwrap(),
+        "-o",
+        lda.to_str().unwrap(),
+        "--format",
+        "lda",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let png = tmp("gkdemo.png");
+    let out = dvk(&[
+        "run",
+        "--headless",
+        "--no-rom",
+        "--lda",
+        lda.to_str().unwrap(),
+        "--ps",
+        "0",
+        "--clock",
+        "on",
+        "--max-cycles",
+        "16000000",
+        "--screenshot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "runs until the cycle limit: {}",
+        text(&out.stderr)
+    );
+    let (_, _, pixels) = dvk::screen::read_png(&std::fs::read(&png).unwrap()).unwrap();
+    assert!(
+        pixels.iter().filter(|&&p| p != 0).count() > 1000,
+        "the test card is drawn"
+    );
+}
