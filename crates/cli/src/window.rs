@@ -8,7 +8,8 @@
 //! Host keys: characters come through the window's text input (so the host layout works),
 //! special keys are mapped to the KSM's: Enter, Backspace (rubout), Tab, Esc, arrows, F1-F4
 //! = PF1-PF4, keypad, F5 = РУС/ЛАТ. Emulator keys: F9 pause, F10 PNG screenshot,
-//! F12 turbo (unthrottled while toggled on).
+//! F12 turbo (unthrottled while toggled on), Shift+Insert pastes the host clipboard's text
+//! as keystrokes, paced like typing (line ends become CR, Cyrillic gets SO/SI shifts).
 
 use anyhow::{Result, anyhow};
 use dvk::Machine;
@@ -172,6 +173,16 @@ pub fn run(mut m: Machine, opts: WindowOpts) -> Result<i32> {
         for k in window.get_keys_pressed(KeyRepeat::Yes) {
             match k {
                 Key::F9 => paused = !paused,
+                Key::Insert if shift => {
+                    status = match arboard::Clipboard::new().and_then(|mut c| c.get_text()) {
+                        Ok(text) => {
+                            let bytes = m.terminal.paste(&text);
+                            m.type_keys(&bytes);
+                            format!("pasted {} characters", bytes.len())
+                        }
+                        Err(e) => format!("paste: {e}"),
+                    };
+                }
                 Key::F12 => turbo = !turbo,
                 Key::F10 => {
                     shots += 1;
