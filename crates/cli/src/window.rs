@@ -119,10 +119,11 @@ fn letter(k: Key) -> Option<char> {
         .then(|| char::from(b'a' + (idx - a) as u8))
 }
 
-/// Copies the picture into the window buffer, each line twice, scaled.
-fn blit(pixels: &[u8], buf: &mut [u32], scale: usize, lit: u32) {
+/// Copies the picture lines marked in `lines` into the window buffer, each line twice,
+/// scaled.
+fn blit(pixels: &[u8], lines: &[bool], buf: &mut [u32], scale: usize, lit: u32) {
     let w = WIDTH * scale;
-    for y in 0..LINES {
+    for y in (0..LINES).filter(|&y| lines[y]) {
         let src = &pixels[y * WIDTH..(y + 1) * WIDTH];
         let first = y * 2 * scale;
         let row = &mut buf[first * w..(first + 1) * w];
@@ -234,7 +235,13 @@ pub fn run(mut m: Machine, opts: WindowOpts) -> Result<i32> {
         frames += 1;
         let blink = (frames / 25).is_multiple_of(2);
         if screen.update(&mut m.board.kgd, &mut m.terminal, blink) {
-            blit(&screen.pixels, &mut buf, opts.scale, opts.phosphor.rgb());
+            blit(
+                &screen.pixels,
+                screen.changed_lines(),
+                &mut buf,
+                opts.scale,
+                opts.phosphor.rgb(),
+            );
             window.update_with_buffer(&buf, w, h)?;
         } else {
             window.update();
@@ -273,7 +280,7 @@ mod tests {
         let mut pixels = vec![0u8; WIDTH * LINES];
         pixels[WIDTH + 3] = 1;
         let mut buf = vec![0u32; WIDTH * 2 * LINES * 2 * 2];
-        blit(&pixels, &mut buf, 2, 7);
+        blit(&pixels, &[true; LINES], &mut buf, 2, 7);
         let w = WIDTH * 2;
         for y in 4..8 {
             assert_eq!(&buf[y * w + 6..y * w + 8], &[7, 7]);

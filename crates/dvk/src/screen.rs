@@ -35,6 +35,7 @@ pub struct Screen {
     cr: u16,
     cursor_on: bool,
     fresh: bool,
+    changed: [bool; LINES],
 }
 
 impl Default for Screen {
@@ -52,6 +53,7 @@ impl Screen {
             cr: 0,
             cursor_on: false,
             fresh: true,
+            changed: [false; LINES],
         }
     }
 
@@ -85,7 +87,6 @@ impl Screen {
                 mark_row(&mut lines, row);
             }
         }
-        let mut changed = false;
         for (y, &dirty) in lines.iter().enumerate() {
             if dirty {
                 compose_line(
@@ -94,10 +95,17 @@ impl Screen {
                     y,
                     &mut self.pixels[y * WIDTH..(y + 1) * WIDTH],
                 );
-                changed = true;
             }
         }
-        changed
+        self.changed = lines;
+        lines.iter().any(|&d| d)
+    }
+}
+
+impl Screen {
+    /// The lines the last [`Screen::update`] composed again.
+    pub fn changed_lines(&self) -> &[bool; LINES] {
+        &self.changed
     }
 }
 
