@@ -268,3 +268,33 @@ pub fn main(args: RunArgs) -> Result<i32> {
     }
     Ok(code)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speeds() {
+        assert_eq!(parse_speed("real").unwrap(), Speed::Percent(100));
+        assert_eq!(parse_speed("max").unwrap(), Speed::Max);
+        assert_eq!(parse_speed("250").unwrap(), Speed::Percent(250));
+        assert_eq!(parse_speed("50%").unwrap(), Speed::Percent(50));
+        assert!(parse_speed("0").is_err());
+        assert!(
+            parse_speed("fast")
+                .unwrap_err()
+                .to_string()
+                .contains("--speed")
+        );
+    }
+
+    #[test]
+    fn load_specs() {
+        assert_eq!(split_load("a.bin").unwrap(), (PathBuf::from("a.bin"), 0));
+        assert_eq!(
+            split_load("a.bin@1000").unwrap(),
+            (PathBuf::from("a.bin"), 0o1000)
+        );
+        assert!(split_load("a.bin@9").is_err());
+    }
+}
