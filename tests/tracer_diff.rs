@@ -1,1 +1,203 @@
-//! (being written)
+//! The guest ray tracer (roms/tracer/tracer.mac) against the Rust reference (crate tracer).
+//!
+//! For each case the test encodes the scene and the camera block, writes them at the
+//! guest's fixed addresses (camera block 020000, scene 020200: the program's header), runs
+//! the emulated DVK-3 to the program's HALT and compares the 16384 bytes of KGD VRAM with
+//! `tracer::render_kgd` byte for byte. On a mismatch the scene, tree kind, camera and the
+//! first differing byte (with its screen row and dot column) are printed.
+//!
+//! Cases: every scene of `tracer::build::SCENE_NAMES` in both tree kinds and both
+//! projections; orthographic directions along exact axes (both signs), at 45 degrees on two
+//! and three axes (ties of T between axes), near-parallel to each axis (inside and just
+//! outside the parallel snap), and all eight sign combinations; octree and bintree guest
+//! pictures are also compared with each other. Frames are 32x32 to 64x48 dots and levels
+//! 4 to 6, so the whole file takes a few seconds in the dev profile.
+
+use dvk::Machine;
+use tracer::camera::{CameraBlock, Projection, View};
+use tracer::{Scene, build};
+
+/// Where the program expects the camera block and the scene (tracer.mac header).
+const CAM: usize = 0o20000;
+const SCENE: usize = 0o20200;
+const STAT: usize = 0o1002;
+/// Far more cycles than any case here needs.
+const MAX_CYCLES: u64 = 2_000_000_000;
+
+fn word(mem: &[u8], a: usize) -> u16 {
+    u16::from_le_bytes([mem[a], mem[a + 1]])
+}
+
+/// Runs the guest on an encoded scene and a block; the VRAM, STAT and cycles.
+fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
+    let p = dvk_roms::get("tracer").expect("roms/tracer is built into dvk_roms");
+    let mut m = Machine::new();
+    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).unwrap();
+    for (k, w) in block.iter().enumerate() {
+        m.board.mem[CAM + 2 * k..CAM + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
+    }
+    assert!(
+        SCENE + scene.len() <= 0o160000,
+        "scene of {} bytes does not fit",
+        scene.len()
+    );
+    m.board.mem[SCENE..SCENE + scene.len()].copy_from_slice(scene);
+    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
+    m.cpu
+        .start_user(p.start.expect("tracer has a start address"), 0o340);
+    m.run_until(MAX_CYCLES);
+    let stop = m.take_stop();
+    assert!(
+        matches!(stop, Some(pdp11::Stop::HaltMode { .. })),
+        "guest did not HALT: {stop:?}; {}",
+        m.regs_line()
+    );
+    let stat = word(&m.board.mem[..], STAT);
+    (m.board.kgd.vram.to_vec(), stat, m.cpu.cycles)
+}
+
+/// Renders on both sides and compares; returns the guest VRAM.
+fn check(what: &str, scene: &Scene, block: &CameraBlock) -> Vec<u8> {
+    let want = tracer::render_kgd(scene, block).unwrap();
+    let bytes = scene.encode().unwrap();
+    let (got, stat, cycles) = run_guest(&bytes, &block.to_words());
+    assert_eq!(stat, 1, "{what}: guest STAT {stat} (1 = done)");
+    if let Some(i) = (0..want.len()).find(|&i| want[i] != got[i]) {
+        panic!(
+            "{what}: {} L={} {:?}: VRAM byte {i} (row {}, dots {}..{}) guest {:08b} reference {:08b} ({cycles} cycles)\nblock {:?}",
+            scene.kind().name(),
+            scene.levels(),
+            block.projection,
+            i / 50,
+            i % 50 * 8,
+            i % 50 * 8 + 7,
+            got[i].reverse_bits(),
+            want[i].reverse_bits(),
+            block
+        );
+    }
+    got
+}
+
+/// Both tree kinds of `scene`; also checks that their guest pictures agree.
+fn check_both(what: &str, scene: &Scene, block: &CameraBlock) {
+    let oct = check(what, &scene.to_octree(), block);
+    let bin = check(what, &scene.to_bintree(), block);
+    assert!(
+        oct == bin,
+        "{what}: octree and bintree guest pictures differ"
+    );
+}
+
+fn ortho(levels: u32, dir: [i32; 3], w: u16, h: u16) -> CameraBlock {
+    CameraBlock::orthographic(levels, &View::new(dir, w, h)).unwrap()
+}
+
+#[test]
+fn every_scene_both_trees_both_cameras() {
+    for name in build::SCENE_NAMES {
+        let scene = build::named(name, 5).unwrap();
+        for projection in [Projection::Orthographic, Projection::Perspective] {
+            let mut view = View::new([5, -3, 7], 48, 40);
+            view.window_left = 13;
+            view.window_top = 7;
+            let block = CameraBlock::new(projection, 5, &view).unwrap();
+            check_both(&format!("{name} {}", projection.name()), &scene, &block);
+        }
+    }
+}
+
+#[test]
+fn ortho_axes_ties_and_signs() {
+    let scene = build::named("boxes", 5).unwrap();
+    let mut dirs: Vec<[i32; 3]> = Vec::new();
+    for a in 0..3 {
+        for s in [1, -1] {
+            let mut d = [0; 3];
+            d[a] = s;
+            dirs.push(d);
+        }
+    }
+    // 45 degrees on two axes and on all three: equal T steps, ties between faces.
+    dirs.extend([[1, 1, 0], [0, -1, 1], [-1, 0, -1], [1, 1, 1], [-1, 1, -1]]);
+    // Near-parallel: inside the snap (2^-7) and just outside it.
+    dirs.extend([
+        [1000, 3, -700],
+        [2, 1000, 1],
+        [1000, 9, 1000],
+        [-7, 20, 1000],
+    ]);
+    for sx in [1, -1] {
+        for sy in [1, -1] {
+            for sz in [1, -1] {
+                dirs.push([3 * sx, 2 * sy, 4 * sz]);
+            }
+        }
+    }
+    for dir in dirs {
+        let block = ortho(5, dir, 32, 32);
+        check_both(&format!("boxes ortho {dir:?}"), &scene, &block);
+    }
+}
+
+#[test]
+fn perspective_signs_and_axes() {
+    let scene = build::named("terrain", 4).unwrap();
+    let mut dirs: Vec<[i32; 3]> = vec![[0, 0, 1], [0, -1, 0], [-1, 0, 0], [1, 1, 0], [1, -1, 1]];
+    for sx in [1, -1] {
+        for sy in [1, -1] {
+            for sz in [1, -1] {
+                dirs.push([4 * sx, 3 * sy, 5 * sz]);
+            }
+        }
+    }
+    for dir in dirs {
+        let mut view = View::new(dir, 32, 32);
+        view.fov_deg = 60.0;
+        let block = CameraBlock::perspective(4, &view).unwrap();
+        check_both(&format!("terrain persp {dir:?}"), &scene, &block);
+    }
+}
+
+#[test]
+fn perspective_eye_inside_the_cube() {
+    // The eye inside the cube: rays start inside full voxels and cross the positive-half
+    // check (start > 0) on the way out.
+    let scene = build::named("fractal", 4).unwrap();
+    for dir in [[1, 2, 3], [-3, 1, -1]] {
+        let mut view = View::new(dir, 40, 32);
+        view.distance = 0.2;
+        view.fov_deg = 90.0;
+        let block = CameraBlock::perspective(4, &view).unwrap();
+        check_both(&format!("fractal persp inside {dir:?}"), &scene, &block);
+    }
+}
+
+#[test]
+fn larger_frame_deeper_scene_and_zoom() {
+    let scene = build::named("sphere", 6).unwrap();
+    let mut view = View::new([2, -1, 3], 64, 48);
+    view.zoom = 1.7;
+    view.window_left = 333;
+    view.window_top = 230;
+    let block = CameraBlock::orthographic(6, &view).unwrap();
+    check("sphere L=6 zoom", &scene, &block);
+    check("sphere L=6 zoom", &scene.to_bintree(), &block);
+}
+
+#[test]
+fn bad_inputs_are_reported_in_stat() {
+    let scene = build::named("sphere", 4).unwrap().encode().unwrap();
+    let block = ortho(4, [1, 2, 3], 8, 8).to_words();
+    let mut bad = block.clone();
+    bad[0] ^= 1;
+    assert_eq!(run_guest(&scene, &bad).1, 2, "bad camera magic");
+    let mut bad = scene.clone();
+    bad[0] ^= 1;
+    assert_eq!(run_guest(&bad, &block).1, 3, "bad scene magic");
+    let other = ortho(5, [1, 2, 3], 8, 8).to_words();
+    assert_eq!(run_guest(&scene, &other).1, 4, "levels differ");
+    let (vram, stat, _) = run_guest(&scene, &block);
+    assert_eq!(stat, 1);
+    assert!(vram.iter().any(|&b| b != 0), "the sphere is drawn");
+}

@@ -9,6 +9,7 @@ mod bench;
 mod demo;
 mod disasm;
 mod run;
+mod trace;
 mod window;
 
 use clap::{Parser, Subcommand};
@@ -34,6 +35,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Run a demonstration program (gk: the graphics kernel).
     Demo(DemoArgs),
+    /// Trace a scene with Kuzmin's integer ray tracer (guest, or --reference).
+    Trace(trace::TraceArgs),
 }
 
 #[derive(Clone, Copy, clap::ValueEnum, Debug)]
@@ -73,6 +76,7 @@ fn main() -> ExitCode {
         Some(Command::Asm(args)) => asm::main(args),
         Some(Command::Disasm(args)) => disasm::main(args).map(|()| 0),
         Some(Command::Bench(args)) => bench::main(args).map(|()| 0),
+        Some(Command::Trace(args)) => trace::main(args),
         Some(Command::Demo(args)) => match args.name {
             DemoName::Gk => demo::gk_demo_with(
                 args.headless,

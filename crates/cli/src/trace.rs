@@ -1,0 +1,404 @@
+//! `dvk trace`: Kuzmin's integer ray tracer on the emulated DVK-3 (the guest program
+//! roms/tracer/tracer.mac) or natively (`--reference`, crate tracer), and the guest
+//! benchmark.
+//!
+//! The guest reads the camera block at 020000 and the encoded scene at 020200 (the
+//! program's header), draws each dot into KGD VRAM as soon as its ray is traced, keeps the
+//! number of finished rows in ROWS (001004) and ends with HALT, STAT (001002) = 1 when done.
+//! Both sides draw the same dots (tests/tracer_diff.rs checks it byte for byte), and both
+//! pictures are composed the same way: the VRAM with KGD CR = 140000 (graphics on, text
+//! off, hardware.md 4.1), so the two PNGs are identical.
+//!
+//! Choices made here: the frame is centred on the 400x286 KGD screen; the default scene is
+//! 128^3 (`--levels 7`), because a 256^3 sphere does not fit the 16-bit scene encoding; the
+//! CPU clock is the board's 8 MHz (hardware.md 1.5, UNCONFIRMED for real hardware), so
+//! "emulated seconds" are at 8 MHz. Nodes visited per ray come from the reference's
+//! counters (`tracer::Stats`) of the same frame: the guest runs the same traversal.
+
+use crate::demo::default_window;
+use crate::window::{self, Speed, WindowOpts};
+use anyhow::{Context, Result, anyhow, bail};
+use dvk::Machine;
+use dvk::board::CPU_HZ;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tracer::camera::{CameraBlock, Projection, View};
+use tracer::{Scene, Stats, TreeKind, build};
+
+/// Camera block address of the guest program (tracer.mac header).
+pub const GUEST_CAMERA: usize = 0o20000;
+/// Encoded scene address of the guest program.
+pub const GUEST_SCENE: usize = 0o20200;
+/// First address above the guest's RAM for the scene.
+const GUEST_RAM_END: usize = 0o160000;
+/// STAT word: 1 when the picture is done.
+const GUEST_STAT: usize = 0o1002;
+/// ROWS word: rows finished.
+const GUEST_ROWS: usize = 0o1004;
+/// KGD CR with graphics on and the text hidden.
+const CR_GRAPHICS_ONLY: u16 = 0o140000;
+
+/// Options of `dvk trace`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct TraceArgs {
+    /// Scene: empty, full, voxel, sphere, terrain, boxes, fractal.
+    #[arg(long, default_value = "sphere")]
+    pub scene: String,
+    /// Frame size: N (N x N) or WxH, at most 400x286.
+    #[arg(long, default_value = "256")]
+    pub res: String,
+    /// Tree kind: octree or bintree.
+    #[arg(long, default_value = "octree")]
+    pub tree: String,
+    /// Camera: ortho or persp.
+    #[arg(long, default_value = "ortho")]
+    pub camera: String,
+    /// Look direction X,Y,Z (integers); overrides --az/--el.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub dir: Option<String>,
+    /// Eye azimuth in degrees around the y axis (0 = on the +z side).
+    #[arg(long, default_value_t = 35.0, allow_hyphen_values = true)]
+    pub az: f64,
+    /// Eye elevation in degrees above the xz plane.
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    pub el: f64,
+    /// Scene levels L: the scene is 2^L voxels a side.
+    #[arg(long, default_value_t = 7)]
+    pub levels: u32,
+    /// Magnification (1 fits the cube in the frame).
+    #[arg(long, default_value_t = 1.0)]
+    pub zoom: f64,
+    /// Perspective: vertical field of view in degrees.
+    #[arg(long, default_value_t = 40.0)]
+    pub fov: f64,
+    /// Render natively with the Rust reference instead of the emulated DVK-3.
+    #[arg(long)]
+    pub reference: bool,
+    /// No window: progress on stderr.
+    #[arg(long)]
+    pub headless: bool,
+    /// Write the picture (800x286) as a PNG.
+    #[arg(long, value_name = "OUT.png")]
+    pub png: Option<PathBuf>,
+    /// Print the guest and native benchmark figures ([`trace_bench`]) and exit.
+    #[arg(long)]
+    pub bench: bool,
+}
+
+/// Frame size from `N` or `WxH`.
+fn parse_res(s: &str) -> Result<(u16, u16)> {
+    let (w, h) = match s.split_once(['x', 'X']) {
+        Some((w, h)) => (w.trim().parse::<u16>(), h.trim().parse::<u16>()),
+        None => (s.trim().parse::<u16>(), s.trim().parse::<u16>()),
+    };
+    match (w, h) {
+        (Ok(w), Ok(h)) if (1..=400).contains(&w) && (1..=286).contains(&h) => Ok((w, h)),
+        _ => bail!("--res {s:?}: give N or WxH with 1 <= W <= 400 and 1 <= H <= 286"),
+    }
+}
+
+fn parse_dir(s: &str) -> Result<[i32; 3]> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let bad = || anyhow!("--dir {s:?}: give three integers X,Y,Z, not all zero");
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let mut d = [0i32; 3];
+    for (v, p) in d.iter_mut().zip(&parts) {
+        *v = p.trim().parse().map_err(|_| bad())?;
+    }
+    if d == [0; 3] {
+        return Err(bad());
+    }
+    Ok(d)
+}
+
+/// The scene and block the options describe.
+pub fn setup(args: &TraceArgs) -> Result<(Scene, CameraBlock)> {
+    let (w, h) = parse_res(&args.res)?;
+    let kind = TreeKind::from_name(&args.tree)
+        .ok_or_else(|| anyhow!("--tree {:?}: give octree or bintree", args.tree))?;
+    let projection = Projection::from_name(&args.camera)
+        .ok_or_else(|| anyhow!("--camera {:?}: give ortho or persp", args.camera))?;
+    let scene = build::named(&args.scene, args.levels)
+        .with_context(|| format!("building scene {:?}", args.scene))?;
+    let scene = match kind {
+        TreeKind::Octree => scene.to_octree(),
+        TreeKind::Bintree => scene.to_bintree(),
+    };
+    let dir = match &args.dir {
+        Some(d) => parse_dir(d)?,
+        None => View::direction_from_angles(args.az, args.el),
+    };
+    let mut view = View::new(dir, w, h);
+    view.zoom = args.zoom;
+    view.fov_deg = args.fov;
+    view.window_left = (400 - w) / 2;
+    view.window_top = (286 - h) / 2;
+    let block = CameraBlock::new(projection, args.levels, &view).context("camera")?;
+    Ok((scene, block))
+}
+
+/// A machine with the guest tracer loaded, the block and the scene in place, ready to run.
+pub fn guest_machine(scene: &Scene, block: &CameraBlock) -> Result<Machine> {
+    let p = dvk_roms::get("tracer").ok_or_else(|| anyhow!("roms/tracer is not built"))?;
+    let start = p
+        .start
+        .ok_or_else(|| anyhow!("roms/tracer has no .END start address"))?;
+    let bytes = scene.encode().context("encoding the scene")?;
+    if GUEST_SCENE + bytes.len() > GUEST_RAM_END {
+        bail!(
+            "the encoded {} takes {} bytes; the guest has room for {} at {:06o}: use fewer levels",
+            scene.kind().name(),
+            bytes.len(),
+            GUEST_RAM_END - GUEST_SCENE,
+            GUEST_SCENE
+        );
+    }
+    let mut m = Machine::new();
+    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base)
+        .context("loading roms/tracer")?;
+    for (k, w) in block.to_words().iter().enumerate() {
+        let a = GUEST_CAMERA + 2 * k;
+        m.board.mem[a..a + 2].copy_from_slice(&w.to_le_bytes());
+    }
+    m.board.mem[GUEST_SCENE..GUEST_SCENE + bytes.len()].copy_from_slice(&bytes);
+    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
+    m.cpu.start_user(start, 0o340);
+    Ok(m)
+}
+
+fn mem_word(m: &Machine, a: usize) -> u16 {
+    u16::from_le_bytes([m.board.mem[a], m.board.mem[a + 1]])
+}
+
+/// Runs the guest to its HALT; `progress(rows)` is called between slices of emulated time.
+/// Returns the cycles taken.
+pub fn run_guest(m: &mut Machine, mut progress: impl FnMut(u16)) -> Result<u64> {
+    let slice = CPU_HZ / 4;
+    loop {
+        m.run_for(slice);
+        progress(mem_word(m, GUEST_ROWS));
+        if let Some(stop) = m.take_stop() {
+            let stat = mem_word(m, GUEST_STAT);
+            if !matches!(stop, pdp11::Stop::HaltMode { .. }) || stat != 1 {
+                bail!(
+                    "the guest tracer stopped with STAT {stat} (1 = done, 2 bad camera block, 3 bad scene, 4 levels differ): {}; {}",
+                    stop.describe(),
+                    m.regs_line()
+                );
+            }
+            return Ok(m.cpu.cycles);
+        }
+    }
+}
+
+/// A stopped-in-place machine showing `vram` as the KGD picture (graphics only), for the
+/// reference's picture and window.
+fn picture_machine(vram: &[u8]) -> Result<Machine> {
+    let mut m = Machine::new();
+    if vram.len() != m.board.kgd.vram.len() {
+        bail!("reference VRAM has {} bytes", vram.len());
+    }
+    m.board.kgd.vram.copy_from_slice(vram);
+    m.board.kgd.cr = CR_GRAPHICS_ONLY;
+    // An idle loop (BR .) so that the window has a machine to run.
+    m.board.mem[0o1000..0o1002].copy_from_slice(&0o000777u16.to_le_bytes());
+    m.cpu.start_user(0o1000, 0o340);
+    Ok(m)
+}
+
+fn write_png(m: &Machine, path: &Path) -> Result<()> {
+    dvk::screen::write_png(path, &m.picture(), dvk::screen::WIDTH, dvk::screen::LINES)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+fn report(what: &str, block: &CameraBlock, stats: &Stats, cycles: Option<u64>, host: f64) {
+    let rays = u64::from(block.width) * u64::from(block.height);
+    let mut line = format!(
+        "{what}: {}x{} {} rays, {:.2} nodes/ray",
+        block.width,
+        block.height,
+        rays,
+        stats.nodes_per_ray()
+    );
+    if let Some(c) = cycles {
+        let _ = write!(
+            line,
+            ", {c} emulated cycles = {:.2} emulated s at 8 MHz",
+            c as f64 / CPU_HZ as f64
+        );
+    }
+    let _ = write!(line, ", host {host:.2} s");
+    eprintln!("{line}");
+}
+
+/// `dvk trace`.
+pub fn main(args: TraceArgs) -> Result<i32> {
+    if args.bench {
+        print!("{}", trace_bench()?);
+        return Ok(0);
+    }
+    let (scene, block) = setup(&args)?;
+    let t = Instant::now();
+    let reference = tracer::render(&scene, &block).context("reference render")?;
+    if args.reference {
+        let vram = reference
+            .frame
+            .to_kgd(
+                usize::from(block.window_left),
+                usize::from(block.window_top),
+            )
+            .context("placing the reference frame")?;
+        let host = t.elapsed().as_secs_f64();
+        let m = picture_machine(&vram)?;
+        if let Some(p) = &args.png {
+            write_png(&m, p)?;
+        }
+        report("reference", &block, &reference.stats, None, host);
+        if args.headless {
+            return Ok(0);
+        }
+        return window::run(m, default_window());
+    }
+    let mut m = guest_machine(&scene, &block)?;
+    if !args.headless {
+        if args.png.is_some() {
+            bail!("--png needs --headless (in the window, F10 writes a screenshot)");
+        }
+        let opts = WindowOpts {
+            speed: Speed::Max,
+            ..default_window()
+        };
+        return window::run(m, opts);
+    }
+    let t = Instant::now();
+    let h = block.height;
+    let mut shown = None;
+    let cycles = run_guest(&mut m, |rows| {
+        if shown != Some(rows) {
+            shown = Some(rows);
+            eprint!("\rtracing: row {rows}/{h}");
+            let _ = std::io::stderr().flush();
+        }
+    })?;
+    eprintln!();
+    let host = t.elapsed().as_secs_f64();
+    if let Some(p) = &args.png {
+        write_png(&m, p)?;
+    }
+    report("guest", &block, &reference.stats, Some(cycles), host);
+    Ok(0)
+}
+
+/// The guest benchmark: emulated seconds for a 256x256 orthographic picture of the 256^3
+/// fractal (L = 8, octree: self-similar, so it encodes small), beside the seed article's
+/// 10-20 s at resolution about 256 on an MC68020; and the native figures of
+/// `tracer::bench_native` at 256x256 rays into a 256^3 sphere. Returns printable lines.
+pub fn trace_bench() -> Result<String> {
+    let mut out = String::new();
+    let scene = build::fractal(8)?;
+    let view = View {
+        window_left: 72,
+        window_top: 15,
+        ..View::new([57, -42, 71], 256, 256)
+    };
+    let block = CameraBlock::orthographic(8, &view)?;
+    let mut m = guest_machine(&scene, &block)?;
+    let t = Instant::now();
+    let cycles = run_guest(&mut m, |_| {})?;
+    let host = t.elapsed().as_secs_f64();
+    let want = tracer::render_kgd(&scene, &block)?;
+    if m.board.kgd.vram[..] != want[..] {
+        bail!("benchmark picture differs from the reference");
+    }
+    let stats = tracer::render(&scene, &block)?.stats;
+    let _ = writeln!(
+        out,
+        "guest (K1801VM2, 8 MHz): fractal 256^3 octree, 256x256 ortho: {:.1} emulated s ({cycles} cycles, {:.0} cycles/ray, {:.2} nodes/ray); article: 10-20 s at about 256 on an MC68020; host {host:.1} s",
+        cycles as f64 / CPU_HZ as f64,
+        cycles as f64 / 65536.0,
+        stats.nodes_per_ray()
+    );
+    let f = tracer::bench_native(&tracer::BenchConfig {
+        levels: 8,
+        resolution: 256,
+        repeats: 3,
+        ..tracer::BenchConfig::default()
+    })?;
+    let _ = writeln!(
+        out,
+        "native (one thread): sphere 256^3, 256x256 ortho: integer {:.1} Mrays/s coherent, {:.1} Mrays/s plain, float {:.1} Mrays/s ({:.2}x)",
+        f.int_mrays(),
+        f.int_plain_mrays(),
+        f.float_mrays(),
+        f.speedup()
+    );
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(extra: &[&str]) -> TraceArgs {
+        use clap::Parser;
+        #[derive(clap::Parser)]
+        struct T {
+            #[command(flatten)]
+            a: TraceArgs,
+        }
+        let mut v = vec!["t"];
+        v.extend_from_slice(extra);
+        T::try_parse_from(v).unwrap().a
+    }
+
+    #[test]
+    fn options_are_checked() {
+        assert_eq!(parse_res("64").unwrap(), (64, 64));
+        assert_eq!(parse_res("400x286").unwrap(), (400, 286));
+        assert!(parse_res("401x10").is_err());
+        assert!(parse_res("0").is_err());
+        assert_eq!(parse_dir("1,-2,3").unwrap(), [1, -2, 3]);
+        assert!(parse_dir("0,0,0").is_err());
+        assert!(parse_dir("1,2").is_err());
+        assert!(setup(&args(&["--tree", "quadtree"])).is_err());
+        assert!(setup(&args(&["--camera", "fish"])).is_err());
+    }
+
+    #[test]
+    fn guest_and_reference_pngs_are_identical() {
+        let dir = std::env::temp_dir();
+        let pid = std::process::id();
+        for camera in ["ortho", "persp"] {
+            let g = dir.join(format!("trace-g-{pid}-{camera}.png"));
+            let r = dir.join(format!("trace-r-{pid}-{camera}.png"));
+            let common = [
+                "--scene",
+                "terrain",
+                "--levels",
+                "4",
+                "--res",
+                "40x32",
+                "--camera",
+                camera,
+                "--headless",
+            ];
+            let mut a = args(&common);
+            a.png = Some(g.clone());
+            assert_eq!(main(a).unwrap(), 0);
+            let mut a = args(&common);
+            a.png = Some(r.clone());
+            a.reference = true;
+            assert_eq!(main(a).unwrap(), 0);
+            let (gb, rb) = (std::fs::read(&g).unwrap(), std::fs::read(&r).unwrap());
+            let _ = std::fs::remove_file(&g);
+            let _ = std::fs::remove_file(&r);
+            assert!(gb == rb, "{camera}: guest and reference PNGs differ");
+            let (_, _, px) = dvk::screen::read_png(&gb).unwrap();
+            assert!(px.iter().any(|&p| p != 0), "{camera}: picture is blank");
+        }
+    }
+}
