@@ -79,7 +79,7 @@ pub fn gk_demo_with(
         );
     }
     if let Some(path) = screenshot {
-        dvk::screen::write_png(path, &m.picture(), dvk::screen::WIDTH, dvk::screen::LINES)
+        dvk::screen::write_screenshot(path, &m.picture())
             .with_context(|| format!("writing the screenshot {}", path.display()))?;
     }
     Ok(0)
@@ -235,7 +235,7 @@ mod tests {
         let png = std::fs::read(&path).unwrap();
         let _ = std::fs::remove_file(&path);
         let (w, h, pixels) = dvk::screen::read_png(&png).unwrap();
-        assert_eq!((w, h), (dvk::screen::WIDTH, dvk::screen::LINES));
+        assert_eq!((w, h), (dvk::screen::WIDTH, dvk::screen::SHOT_LINES));
         assert!(pixels.iter().any(|&p| p != 0));
     }
 

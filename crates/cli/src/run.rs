@@ -87,7 +87,7 @@ pub struct RunArgs {
     /// The board's 50 Hz EVNT timer switch (vector 100).
     #[arg(long, value_enum, default_value_t)]
     clock: Switch,
-    /// At the end of the run, write the monitor picture (800x286, 1-bit) as a PNG.
+    /// At the end of the run, write the monitor picture as a 1-bit PNG (800x572: each line twice, as the window shows it).
     #[arg(long, value_name = "FILE.png")]
     screenshot: Option<PathBuf>,
     /// At the end of the run, write the 16 KB of KGD video RAM.

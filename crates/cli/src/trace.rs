@@ -79,7 +79,7 @@ pub struct TraceArgs {
     /// No window: progress on stderr.
     #[arg(long)]
     pub headless: bool,
-    /// Write the picture (800x286) as a PNG.
+    /// Write the picture as a PNG (800x572: each of the 286 lines twice, as the window shows it).
     #[arg(long, value_name = "OUT.png")]
     pub png: Option<PathBuf>,
     /// Print the guest and native benchmark figures ([`trace_bench`]) and exit.
@@ -211,7 +211,7 @@ fn picture_machine(vram: &[u8]) -> Result<Machine> {
 }
 
 fn write_png(m: &Machine, path: &Path) -> Result<()> {
-    dvk::screen::write_png(path, &m.picture(), dvk::screen::WIDTH, dvk::screen::LINES)
+    dvk::screen::write_screenshot(path, &m.picture())
         .with_context(|| format!("writing {}", path.display()))
 }
 

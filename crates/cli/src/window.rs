@@ -189,7 +189,7 @@ pub fn run(mut m: Machine, opts: WindowOpts) -> Result<i32> {
                     shots += 1;
                     let name = format!("dvk-{shots:03}.png");
                     let path = std::path::Path::new(&name);
-                    status = match dvk::screen::write_png(path, &m.picture(), WIDTH, LINES) {
+                    status = match dvk::screen::write_screenshot(path, &m.picture()) {
                         Ok(()) => format!("saved {name}"),
                         Err(e) => format!("{name}: {e}"),
                     };

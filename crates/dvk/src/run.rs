@@ -344,8 +344,7 @@ pub fn run(
         })
     };
     if let Some(p) = &cfg.screenshot {
-        let png =
-            crate::screen::png_bytes(&m.picture(), crate::screen::WIDTH, crate::screen::LINES);
+        let png = crate::screen::screenshot_png(&m.picture());
         write(p, &png)?;
     }
     if let Some(p) = &cfg.kgd_dump {

@@ -169,6 +169,26 @@ pub fn png_bytes(pixels: &[u8], width: usize, height: usize) -> Vec<u8> {
     out
 }
 
+/// Height of a screenshot: each picture line twice, as the window shows it, so that the
+/// PNG has the monitor's proportions (a KGD dot is about twice as tall as it is wide on
+/// the 4:3 MS 6105).
+pub const SHOT_LINES: usize = LINES * 2;
+
+/// A screenshot of a composed picture (800 x 286): 800 x 572, 1-bit greyscale PNG.
+pub fn screenshot_png(pixels: &[u8]) -> Vec<u8> {
+    let mut doubled = Vec::with_capacity(WIDTH * SHOT_LINES);
+    for line in pixels.chunks(WIDTH).take(LINES) {
+        doubled.extend_from_slice(line);
+        doubled.extend_from_slice(line);
+    }
+    png_bytes(&doubled, WIDTH, SHOT_LINES)
+}
+
+/// Writes a screenshot of a composed picture, safely (temporary file and rename).
+pub fn write_screenshot(path: &Path, pixels: &[u8]) -> std::io::Result<()> {
+    crate::files::write_atomic(path, &screenshot_png(pixels))
+}
+
 /// Writes a picture as a PNG file, safely (temporary file and rename).
 pub fn write_png(path: &Path, pixels: &[u8], width: usize, height: usize) -> std::io::Result<()> {
     crate::files::write_atomic(path, &png_bytes(pixels, width, height))
@@ -252,6 +272,25 @@ mod tests {
         term.feed_bytes(b"hello");
         assert!(s.update(&mut kgd, &mut term, false));
         assert_eq!(s.pixels, compose(&kgd, &term, false));
+    }
+
+    #[test]
+    fn screenshots_double_the_lines() {
+        let (mut kgd, term) = setup();
+        kgd.cr = 0o140000;
+        let p = compose(&kgd, &term, false);
+        let (w, h, back) = read_png(&screenshot_png(&p)).unwrap();
+        assert_eq!((w, h), (WIDTH, SHOT_LINES));
+        for y in 0..LINES {
+            assert_eq!(
+                &back[2 * y * WIDTH..(2 * y + 1) * WIDTH],
+                &p[y * WIDTH..(y + 1) * WIDTH]
+            );
+            assert_eq!(
+                &back[(2 * y + 1) * WIDTH..(2 * y + 2) * WIDTH],
+                &p[y * WIDTH..(y + 1) * WIDTH]
+            );
+        }
     }
 
     #[test]
