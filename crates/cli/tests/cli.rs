@@ -537,9 +537,15 @@ fn headless_screenshot_kgd_dump_and_screen_text() {
     assert_eq!(vram[14250], 0o377);
     assert_eq!(vram.iter().filter(|&&b| b != 0).count(), 1);
     let (w, h, pixels) = dvk::screen::read_png(&std::fs::read(&png).unwrap()).unwrap();
-    assert_eq!((w, h), (800, 286));
-    // Byte 14250 = line 285, bytes 0: dots 0-7, pixels 0-15 of the bottom line.
-    assert!(pixels[285 * 800..285 * 800 + 16].iter().all(|&p| p == 1));
+    assert_eq!(
+        (w, h),
+        (800, 572),
+        "each line twice, as the window shows it"
+    );
+    // Byte 14250 = line 285, bytes 0: dots 0-7, pixels 0-15 of the bottom line (shown
+    // on screenshot lines 570 and 571).
+    assert!(pixels[570 * 800..570 * 800 + 16].iter().all(|&p| p == 1));
+    assert!(pixels[571 * 800..571 * 800 + 16].iter().all(|&p| p == 1));
     assert!(
         text(&out.stdout).lines().any(|l| l == "OK"),
         "{}",
@@ -595,7 +601,11 @@ fn demo_gk_headless_writes_a_picture() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let (w, h, pixels) = dvk::screen::read_png(&std::fs::read(&png).unwrap()).unwrap();
-    assert_eq!((w, h), (800, 286));
+    assert_eq!(
+        (w, h),
+        (800, 572),
+        "each line twice, as the window shows it"
+    );
     assert!(
         pixels.iter().filter(|&&p| p != 0).count() > 1000,
         "the test card is drawn"
