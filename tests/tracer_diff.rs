@@ -201,3 +201,32 @@ fn bad_inputs_are_reported_in_stat() {
     assert_eq!(stat, 1);
     assert!(vram.iter().any(|&b| b != 0), "the sphere is drawn");
 }
+
+#[test]
+fn deepest_trees_use_every_frame() {
+    // L = 10: octree frames to depth 10, bintree frames to depth 30 (the program's
+    // frame area must hold all of them below the camera block).
+    let scene = build::fractal(10).unwrap();
+    for projection in [Projection::Orthographic, Projection::Perspective] {
+        let view = View::new([3, -5, 4], 24, 20);
+        let block = CameraBlock::new(projection, 10, &view).unwrap();
+        check_both(
+            &format!("fractal L=10 {}", projection.name()),
+            &scene,
+            &block,
+        );
+    }
+}
+
+#[test]
+fn benchmark_scene_and_direction_small_frame() {
+    // The benchmark's scene and direction (crates/cli trace_bench) at 40x40, with a
+    // window offset that is not a multiple of 8: the orthographic fast path without
+    // parallel axes.
+    let scene = build::fractal(8).unwrap();
+    let mut view = View::new([57, -42, 71], 40, 40);
+    view.window_left = 75;
+    view.window_top = 15;
+    let block = CameraBlock::orthographic(8, &view).unwrap();
+    check("fractal L=8 bench direction", &scene, &block);
+}
