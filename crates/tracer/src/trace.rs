@@ -344,11 +344,21 @@ impl Walk<'_> {
         let (full, nonempty) = self.scene.masks(node);
         let mirror = ray.mirror as usize & 7;
         // Kuzmin's overlap test for all eight children at once, without branches; then only
-        // the visible non-empty ones are walked, in the fixed order.
+        // the visible non-empty ones are walked, in the fixed order. A child's entry is the
+        // max of one lower plane per axis (t0 or tm by its bit) and the ray start, its exit
+        // the min of one upper plane per axis (tm or t1): the x/y parts are combined once
+        // for the four x/y quadrants, then with z for the eight children.
+        let lo = |a: usize, bit: usize| if bit == 0 { t0[a] } else { tm[a] };
+        let hi = |a: usize, bit: usize| if bit == 0 { tm[a] } else { t1[a] };
+        let lo_xy = [0, 1, 2, 3].map(|q| lo(0, q & 1).max(lo(1, q >> 1)));
+        let hi_xy = [0, 1, 2, 3].map(|q| hi(0, q & 1).min(hi(1, q >> 1)));
+        let lo_z = [lo(2, 0).max(ray.start), lo(2, 1).max(ray.start)];
+        let hi_z = [hi(2, 0), hi(2, 1)];
         let mut todo = 0u8;
         for c in 0..8 {
-            let (a0, a1) = child_bounds(c, t0, t1, &tm);
-            todo |= u8::from(max3(a0).max(ray.start) < min3(a1)) << c;
+            let enter = lo_xy[c & 3].max(lo_z[c >> 2]);
+            let exit = hi_xy[c & 3].min(hi_z[c >> 2]);
+            todo |= u8::from(enter < exit) << c;
         }
         todo &= PERMUTE[mirror][nonempty as usize];
         let full = PERMUTE[mirror][full as usize];
