@@ -708,95 +708,67 @@ impl Cpu {
     }
 }
 
-/// Result and V/C bits of the read-modify-write single-operand word instructions.
-#[inline(always)]
-fn single_word(op: Op, d: u16, c_in: u16) -> (u16, u16) {
-    match op {
-        Op::Com => (!d, psw::C),
-        Op::Inc => {
-            let r = d.wrapping_add(1);
-            (r, if r == 0x8000 { psw::V } else { 0 } | c_in)
+/// Defines the function giving the result and the V/C bits of the read-modify-write
+/// single-operand instructions for one operand width, so that the word and byte forms share
+/// one definition.
+macro_rules! single_op {
+    ($(#[$doc:meta])* $name:ident, $t:ty,
+     $com:ident, $inc:ident, $dec:ident, $neg:ident, $adc:ident, $sbc:ident,
+     $ror:ident, $rol:ident, $asr:ident) => {
+        $(#[$doc])*
+        #[inline(always)]
+        fn $name(op: Op, d: $t, c_in: u16) -> ($t, u16) {
+            const TOP: u32 = <$t>::BITS - 1;
+            const SIGN: $t = 1 << TOP;
+            let c = c_in as $t;
+            // V = N xor C after a shift or rotate.
+            let shifted = |r: $t, out: $t| {
+                let n = r >> TOP;
+                (r, if n ^ out != 0 { psw::V } else { 0 } | out as u16)
+            };
+            match op {
+                Op::$com => (!d, psw::C),
+                Op::$inc => {
+                    let r = d.wrapping_add(1);
+                    (r, if r == SIGN { psw::V } else { 0 } | c_in)
+                }
+                Op::$dec => {
+                    let r = d.wrapping_sub(1);
+                    (r, if r == SIGN - 1 { psw::V } else { 0 } | c_in)
+                }
+                Op::$neg => {
+                    let r = d.wrapping_neg();
+                    (r, if r == SIGN { psw::V } else { 0 } | if r != 0 { psw::C } else { 0 })
+                }
+                Op::$adc => {
+                    let r = d.wrapping_add(c);
+                    let v = if d == SIGN - 1 && c != 0 { psw::V } else { 0 };
+                    let cy = if d == <$t>::MAX && c != 0 { psw::C } else { 0 };
+                    (r, v | cy)
+                }
+                Op::$sbc => {
+                    let r = d.wrapping_sub(c);
+                    let v = if d == SIGN && c != 0 { psw::V } else { 0 };
+                    let cy = if d == 0 && c != 0 { psw::C } else { 0 };
+                    (r, v | cy)
+                }
+                Op::$ror => shifted((d >> 1) | (c << TOP), d & 1),
+                Op::$rol => shifted((d << 1) | c, d >> TOP),
+                Op::$asr => shifted((d >> 1) | (d & SIGN), d & 1),
+                _ => shifted(d << 1, d >> TOP),
+            }
         }
-        Op::Dec => {
-            let r = d.wrapping_sub(1);
-            (r, if r == 0x7fff { psw::V } else { 0 } | c_in)
-        }
-        Op::Neg => {
-            let r = d.wrapping_neg();
-            (
-                r,
-                if r == 0x8000 { psw::V } else { 0 } | if r != 0 { psw::C } else { 0 },
-            )
-        }
-        Op::Adc => {
-            let r = d.wrapping_add(c_in);
-            let v = if d == 0x7fff && c_in != 0 { psw::V } else { 0 };
-            let c = if d == 0xffff && c_in != 0 { psw::C } else { 0 };
-            (r, v | c)
-        }
-        Op::Sbc => {
-            let r = d.wrapping_sub(c_in);
-            let v = if d == 0x8000 && c_in != 0 { psw::V } else { 0 };
-            let c = if d == 0 && c_in != 0 { psw::C } else { 0 };
-            (r, v | c)
-        }
-        Op::Ror => shift_vc16((d >> 1) | (c_in << 15), d & 1),
-        Op::Rol => shift_vc16((d << 1) | c_in, d >> 15),
-        Op::Asr => shift_vc16((d >> 1) | (d & 0x8000), d & 1),
-        _ => shift_vc16(d << 1, d >> 15),
-    }
+    };
 }
 
-#[inline(always)]
-fn shift_vc16(r: u16, c: u16) -> (u16, u16) {
-    let n = r >> 15;
-    (r, if n ^ c != 0 { psw::V } else { 0 } | c)
-}
-
-#[inline(always)]
-fn single_byte(op: Op, d: u8, c_in: u16) -> (u8, u16) {
-    let c8 = c_in as u8;
-    match op {
-        Op::Comb => (!d, psw::C),
-        Op::Incb => {
-            let r = d.wrapping_add(1);
-            (r, if r == 0x80 { psw::V } else { 0 } | c_in)
-        }
-        Op::Decb => {
-            let r = d.wrapping_sub(1);
-            (r, if r == 0x7f { psw::V } else { 0 } | c_in)
-        }
-        Op::Negb => {
-            let r = d.wrapping_neg();
-            (
-                r,
-                if r == 0x80 { psw::V } else { 0 } | if r != 0 { psw::C } else { 0 },
-            )
-        }
-        Op::Adcb => {
-            let r = d.wrapping_add(c8);
-            let v = if d == 0x7f && c8 != 0 { psw::V } else { 0 };
-            let c = if d == 0xff && c8 != 0 { psw::C } else { 0 };
-            (r, v | c)
-        }
-        Op::Sbcb => {
-            let r = d.wrapping_sub(c8);
-            let v = if d == 0x80 && c8 != 0 { psw::V } else { 0 };
-            let c = if d == 0 && c8 != 0 { psw::C } else { 0 };
-            (r, v | c)
-        }
-        Op::Rorb => shift_vc8((d >> 1) | (c8 << 7), (d & 1) as u16),
-        Op::Rolb => shift_vc8((d << 1) | c8, (d >> 7) as u16),
-        Op::Asrb => shift_vc8((d >> 1) | (d & 0x80), (d & 1) as u16),
-        _ => shift_vc8(d << 1, (d >> 7) as u16),
-    }
-}
-
-#[inline(always)]
-fn shift_vc8(r: u8, c: u16) -> (u8, u16) {
-    let n = (r >> 7) as u16;
-    (r, if n ^ c != 0 { psw::V } else { 0 } | c)
-}
+single_op!(
+    /// COM INC DEC NEG ADC SBC ROR ROL ASR ASL on a word.
+    single_word, u16, Com, Inc, Dec, Neg, Adc, Sbc, Ror, Rol, Asr
+);
+single_op!(
+    /// The byte forms COMB .. ASLB.
+    single_byte, u8, Comb, Incb, Decb, Negb, Adcb, Sbcb, Rorb, Rolb, Asrb
+);
 
 /// ASH: shift a word by a signed 6-bit count. Returns result, C, V, bits shifted.
 /// C is the last bit shifted out; V is set if the sign changed at any step.
