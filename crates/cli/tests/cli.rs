@@ -682,3 +682,46 @@ fn runner_starts_a_macro11_program_that_calls_the_graphics_kernel() {
         "the test card is drawn"
     );
 }
+
+#[test]
+fn trace_guest_and_reference_pictures_are_identical() {
+    for (scene, camera) in [("sphere", "ortho"), ("terrain", "persp")] {
+        let guest = tmp(&format!("trace-{scene}-guest.png"));
+        let reference = tmp(&format!("trace-{scene}-ref.png"));
+        let common = [
+            "trace",
+            "--scene",
+            scene,
+            "--res",
+            "32",
+            "--levels",
+            "5",
+            "--camera",
+            camera,
+            "--headless",
+            "--png",
+        ];
+        let mut args: Vec<&str> = common.to_vec();
+        args.push(guest.to_str().unwrap());
+        let out = dvk(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("emulated") && err.contains("nodes/ray"),
+            "{err}"
+        );
+        let mut args: Vec<&str> = common.to_vec();
+        args.push(reference.to_str().unwrap());
+        args.push("--reference");
+        let out = dvk(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        assert_eq!(
+            std::fs::read(&guest).unwrap(),
+            std::fs::read(&reference).unwrap(),
+            "{scene} {camera}: the guest and the reference draw the same picture"
+        );
+    }
+    let out = dvk(&["trace", "--scene", "nope", "--headless"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("unknown scene"));
+}
