@@ -95,6 +95,17 @@ impl Board {
         }
     }
 
+    /// Reads a word of either address space without side effects (the debugger, the
+    /// instruction trace); `None` where a read would be a bus error or would disturb a
+    /// device.
+    pub fn peek(&self, addr: u16, halt: bool) -> Option<u16> {
+        if halt {
+            self.halt_word(addr & !1).ok()
+        } else {
+            self.peek_user(addr)
+        }
+    }
+
     /// The cycle of the next device event.
     pub fn next_event_at(&self) -> u64 {
         self.uart.next_event().min(self.next_evnt)

@@ -364,7 +364,11 @@ fn run_traced(m: &mut Machine, limit: u64, t: &mut dyn Write) {
         let cycle = m.cpu.cycles;
         let interrupt = m.cpu.attention();
         let words: Vec<u16> = (0..3)
-            .map(|i| peek_code(m, pc.wrapping_add(2 * i)).unwrap_or(0))
+            .map(|i| {
+                m.board
+                    .peek(pc.wrapping_add(2 * i), m.cpu.halt_mode())
+                    .unwrap_or(0)
+            })
             .collect();
         let before = m.cpu.instructions;
         if !m.step() {
@@ -386,24 +390,6 @@ fn run_traced(m: &mut Machine, limit: u64, t: &mut dyn Write) {
             "{cycle:>12} {pc:06o} {:<28} R0={:06o} R1={:06o} R2={:06o} R3={:06o} R4={:06o} R5={:06o} SP={:06o} PS={:06o}",
             d.text, r[0], r[1], r[2], r[3], r[4], r[5], r[6], m.cpu.ps
         );
-    }
-}
-
-/// Reads an instruction word the way the CPU would, without side effects.
-fn peek_code(m: &Machine, addr: u16) -> Option<u16> {
-    let a = (addr & !1) as usize;
-    if m.cpu.halt_mode() {
-        if addr >= crate::board::IO_PAGE {
-            Some(u16::from_le_bytes([m.board.mem[a], m.board.mem[a + 1]]))
-        } else if addr >= crate::board::ROM_BASE {
-            let rom = m.board.rom.as_ref()?;
-            let o = a - crate::board::ROM_BASE as usize;
-            Some(u16::from_le_bytes([rom[o], rom[o + 1]]))
-        } else {
-            None
-        }
-    } else {
-        m.board.peek_user(addr)
     }
 }
 
