@@ -74,7 +74,7 @@
 //!
 //! ```text
 //!  0  magic 041103 (0x4243, bytes 'C' 'B')
-//!  1  projection in the low byte (0 = orthographic, 1 = perspective), version 1 in the high byte
+//!  1  projection in the low byte (0 = orthographic, 1 = perspective), version 2 in the high byte
 //!  2  L                         3  width W (dots)         4  height H (rows)
 //!  5  window left (dot column of the frame's left edge in KGD VRAM)
 //!  6  window top (row of the frame's top edge, 0 = top line of the screen)
@@ -86,7 +86,26 @@
 //! 21-28 axis x: delta, base, du, dv (32-bit each; ortho parallel and persp: delta = 0)
 //! 29-36 axis y                  37-44 axis z
 //! 45-50 eye x, y, z (32-bit, 16.16; zero for ortho)
+//! 51    screen geometry present (1) or not (0); see below
+//! 52-53 screen x of the mirrored cube corner X' = (0, 0, 0), in dots, 16.16
+//! 54-55 its screen y (rows down), 16.16
+//! 56-59 screen x and y step for one voxel along mirrored x, 16.16 each
+//! 60-63 the same for mirrored y           64-67 the same for mirrored z
 //! ```
+//!
+//! # Screen geometry (words 51-67, derived)
+//!
+//! Where a cell can appear on the screen, for the object-order renderer of
+//! [`crate::splat`]. They are not new input: [`CameraBlock::screen_geometry`] computes them
+//! from the words above with integers only, `to_words` writes them and `from_words` rejects
+//! a block whose words 51-67 differ from that computation. The corner of mirrored voxel
+//! coordinates `X'` lies on the ray of the (real) pixel `(x, y)` where all three
+//! `C_a(x, y) + X'_a delta_a` are equal; solving the two pair equations `a = x, y` against
+//! `z` gives `(x, y) = origin + sum_a X'_a step_a`, linear in `X'`. Each of the eight
+//! numbers is rounded to the nearest 2^-16 dot, so a corner is off by at most
+//! `2^-17 (1 + 3 N)` dots, below 2^-5 for `L <= 10`. Present iff the block is
+//! orthographic without parallel axes, the pair equations are not singular, and all eight
+//! cube corners lie within +-2^14 dots, so that every sum the renderer forms fits 32 bits.
 
 use thiserror::Error;
 
@@ -99,9 +118,9 @@ pub const POS: i32 = i32::MAX;
 /// Word 0 of a camera block.
 pub const BLOCK_MAGIC: u16 = 0x4243;
 /// Block format version (high byte of word 1).
-pub const BLOCK_VERSION: u8 = 1;
+pub const BLOCK_VERSION: u8 = 2;
 /// Number of words in a camera block.
-pub const BLOCK_WORDS: usize = 51;
+pub const BLOCK_WORDS: usize = 68;
 /// log2 of S for orthographic blocks.
 pub const ORTHO_S_SHIFT: u32 = 11;
 /// log2 of delta_max for orthographic blocks.
@@ -829,6 +848,7 @@ impl CameraBlock {
         for &e in &self.eye {
             long(&mut w, e);
         }
+        w.extend(geometry_words(self.screen_geometry().as_ref()));
         w
     }
 
@@ -860,7 +880,7 @@ impl CameraBlock {
                 return Err(CameraError::Header {
                     word: 1,
                     value: v,
-                    why: "projection must be 0 or 1 with version 1 in the high byte",
+                    why: "projection must be 0 or 1 with version 2 in the high byte",
                 });
             }
         };
@@ -902,8 +922,91 @@ impl CameraBlock {
             eye: [long(45), long(47), long(49)],
         };
         block.validate()?;
+        if words[51..] != geometry_words(block.screen_geometry().as_ref()) {
+            return Err(CameraError::Field {
+                field: "screen geometry",
+                why: "words 51-67 must be the geometry computed from the other words",
+            });
+        }
         Ok(block)
     }
+
+    /// The screen geometry of words 51-67 (module docs), or `None` where it is absent.
+    #[must_use]
+    pub fn screen_geometry(&self) -> Option<ScreenGeometry> {
+        if self.projection != Projection::Orthographic || self.parallel != 0 {
+            return None;
+        }
+        let ax = self
+            .axes
+            .map(|a| [a.delta, a.base, a.du, a.dv].map(i128::from));
+        // Pair rows (x - z) and (y - z): du and dv coefficients, constant.
+        let m = [0, 1].map(|a| {
+            [
+                ax[a][2] - ax[2][2],
+                ax[a][3] - ax[2][3],
+                ax[a][1] - ax[2][1],
+            ]
+        });
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        if det == 0 {
+            return None;
+        }
+        // (x, y) with m * (x, y) = r, in 2^-16 units, rounded to nearest (ties up).
+        let solve = |r0: i128, r1: i128| -> [i128; 2] {
+            let nx = (r0 * m[1][1] - m[0][1] * r1) << 16;
+            let ny = (m[0][0] * r1 - m[1][0] * r0) << 16;
+            let (nx, ny, d) = if det < 0 {
+                (-nx, -ny, -det)
+            } else {
+                (nx, ny, det)
+            };
+            [
+                (2 * nx + d).div_euclid(2 * d),
+                (2 * ny + d).div_euclid(2 * d),
+            ]
+        };
+        let origin = solve(-m[0][2], -m[1][2]);
+        let (d0, d1, d2) = (ax[0][0], ax[1][0], ax[2][0]);
+        let step = [solve(-d0, 0), solve(0, -d1), solve(d2, d2)];
+        let n = 1i128 << self.levels;
+        let bound = 1i128 << 30;
+        for k in 0..8 {
+            for c in 0..2 {
+                let v = origin[c] + (0..3).map(|a| (k >> a & 1) * n * step[a][c]).sum::<i128>();
+                if v.abs() >= bound {
+                    return None;
+                }
+            }
+        }
+        let narrow = |v: [i128; 2]| v.map(|c| c as i32);
+        Some(ScreenGeometry {
+            origin: narrow(origin),
+            step: step.map(narrow),
+        })
+    }
+}
+
+/// Where cells appear on the screen (module docs, "Screen geometry"): 16.16 dots.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct ScreenGeometry {
+    /// Screen (x, y) of the mirrored corner X' = (0, 0, 0); y counts rows down.
+    pub origin: [i32; 2],
+    /// Screen (x, y) step for one voxel along each mirrored axis.
+    pub step: [[i32; 2]; 3],
+}
+
+fn geometry_words(g: Option<&ScreenGeometry>) -> Vec<u16> {
+    let mut w = vec![0u16; BLOCK_WORDS - 51];
+    if let Some(g) = g {
+        w[0] = 1;
+        let vals = [g.origin, g.step[0], g.step[1], g.step[2]];
+        for (k, v) in vals.iter().flatten().enumerate() {
+            w[1 + 2 * k] = *v as u32 as u16;
+            w[2 + 2 * k] = (*v as u32 >> 16) as u16;
+        }
+    }
+    w
 }
 
 fn round_i32(v: f64) -> Result<i32, CameraError> {
@@ -1131,8 +1234,17 @@ mod tests {
         let w = b.to_words();
         assert_eq!(
             CameraBlock::from_words(&w[1..]),
-            Err(CameraError::WordCount(50))
+            Err(CameraError::WordCount(BLOCK_WORDS - 1))
         );
+        let mut bad = w.clone();
+        bad[53] ^= 1;
+        assert!(matches!(
+            CameraBlock::from_words(&bad),
+            Err(CameraError::Field {
+                field: "screen geometry",
+                ..
+            })
+        ));
         let mut bad = w.clone();
         bad[0] = 0;
         assert!(matches!(

@@ -10,7 +10,8 @@
 //!   per-ray integer set-up.
 //! * [`mod@trace`]: the traversal and its tie rules.
 //! * [`mod@render`]: integer shading, ordered dither, the 1-bit frame and KGD VRAM;
-//!   [`coherent`]: the same pictures faster, by ray coherence.
+//!   [`coherent`]: the same pictures faster, by ray coherence; [`splat`]: the same
+//!   pictures in object order (the guest's fast path).
 //! * [`float`]: the Revelles float baseline; [`mod@bench`]: the native benchmark.
 //!
 //! ```
@@ -30,15 +31,17 @@ pub mod encode;
 pub mod float;
 pub mod render;
 pub mod scene;
+pub mod splat;
 pub mod trace;
 
 pub use bench::{BenchConfig, BenchFigures, bench_native};
 pub use build::{BuildError, VoxelBox};
-pub use camera::{CameraBlock, CameraError, Projection, Ray, View};
+pub use camera::{CameraBlock, CameraError, Projection, Ray, ScreenGeometry, View};
 pub use coherent::render_coherent;
 pub use encode::{DecodeError, EncodeError, decode};
 pub use render::{Frame, Render, RenderError, render, render_kgd};
 pub use scene::{Cell, CellKind, Scene, SceneError, TreeKind};
+pub use splat::render_splat;
 pub use trace::{Face, Hit, Stats, trace};
 
 impl Scene {
