@@ -2,7 +2,7 @@
 //! roms/tracer/tracer.mac) or natively (`--reference`, crate tracer), and the guest
 //! benchmark.
 //!
-//! The guest reads the camera block at 030000 and the encoded scene at 030400 (the
+//! The guest reads the camera block at 034000 and the encoded scene at 034400 (the
 //! program's header), draws each dot into KGD VRAM as soon as its ray is traced, keeps the
 //! number of finished rows in ROWS (001004) and ends with HALT, STAT (001002) = 1 when done.
 //! Both sides draw the same dots (tests/tracer_diff.rs checks it byte for byte), and both
@@ -28,9 +28,9 @@ use tracer::camera::{CameraBlock, Projection, View};
 use tracer::{Scene, Stats, TreeKind, build};
 
 /// Camera block address of the guest program (tracer.mac header).
-pub const GUEST_CAMERA: usize = 0o30000;
+pub const GUEST_CAMERA: usize = 0o34000;
 /// Encoded scene address of the guest program.
-pub const GUEST_SCENE: usize = 0o30400;
+pub const GUEST_SCENE: usize = 0o34400;
 /// First address above the guest's RAM for the scene.
 const GUEST_RAM_END: usize = 0o160000;
 /// STAT word: 1 when the picture is done.
