@@ -21,6 +21,10 @@ use tracer::{Scene, build};
 const CAM: usize = 0o34000;
 const SCENE: usize = 0o34400;
 const STAT: usize = 0o1002;
+/// 1 if the guest drew the frame in object order (SPLAT), 0 if ray by ray.
+const MODE: usize = 0o1006;
+/// Set before the start: bit 0 = ray by ray only.
+const OPTS: usize = 0o1010;
 /// Far more cycles than any case here needs.
 const MAX_CYCLES: u64 = 2_000_000_000;
 
@@ -30,6 +34,12 @@ fn word(mem: &[u8], a: usize) -> u16 {
 
 /// Runs the guest on an encoded scene and a block; the VRAM, STAT and cycles.
 fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
+    let (vram, stat, cycles, _) = run_guest_mode(scene, block, 0);
+    (vram, stat, cycles)
+}
+
+/// [`run_guest`] with the OPTS word `opts`; also returns the MODE word.
+fn run_guest_mode(scene: &[u8], block: &[u16], opts: u16) -> (Vec<u8>, u16, u64, u16) {
     let p = dvk_roms::get("tracer").expect("roms/tracer is built into dvk_roms");
     let mut m = Machine::new();
     dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).unwrap();
@@ -42,6 +52,7 @@ fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
         scene.len()
     );
     m.board.mem[SCENE..SCENE + scene.len()].copy_from_slice(scene);
+    m.board.mem[OPTS..OPTS + 2].copy_from_slice(&opts.to_le_bytes());
     m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
     m.cpu
         .start_user(p.start.expect("tracer has a start address"), 0o340);
@@ -53,14 +64,31 @@ fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
         m.regs_line()
     );
     let stat = word(&m.board.mem[..], STAT);
-    (m.board.kgd.vram.to_vec(), stat, m.cpu.cycles)
+    let mode = word(&m.board.mem[..], MODE);
+    (m.board.kgd.vram.to_vec(), stat, m.cpu.cycles, mode)
 }
 
 /// Renders on both sides and compares; returns the guest VRAM.
 fn check(what: &str, scene: &Scene, block: &CameraBlock) -> Vec<u8> {
+    check_mode(what, scene, block).0
+}
+
+/// [`check`], and the guest's MODE word. A frame drawn in object order is also traced ray
+/// by ray (OPTS bit 0), and both pictures must be the reference's.
+fn check_mode(what: &str, scene: &Scene, block: &CameraBlock) -> (Vec<u8>, u16) {
+    let (got, mode) = check_opts(what, scene, block, 0);
+    if mode == 1 {
+        let (rays, mode) = check_opts(&format!("{what} (ray by ray)"), scene, block, 1);
+        assert_eq!(mode, 0, "{what}: OPTS bit 0 must trace ray by ray");
+        assert!(rays == got);
+    }
+    (got, mode)
+}
+
+fn check_opts(what: &str, scene: &Scene, block: &CameraBlock, opts: u16) -> (Vec<u8>, u16) {
     let want = tracer::render_kgd(scene, block).unwrap();
     let bytes = scene.encode().unwrap();
-    let (got, stat, cycles) = run_guest(&bytes, &block.to_words());
+    let (got, stat, cycles, mode) = run_guest_mode(&bytes, &block.to_words(), opts);
     assert_eq!(stat, 1, "{what}: guest STAT {stat} (1 = done)");
     if let Some(i) = (0..want.len()).find(|&i| want[i] != got[i]) {
         panic!(
@@ -76,7 +104,7 @@ fn check(what: &str, scene: &Scene, block: &CameraBlock) -> Vec<u8> {
             block
         );
     }
-    got
+    (got, mode)
 }
 
 /// Both tree kinds of `scene`; also checks that their guest pictures agree.
@@ -229,4 +257,104 @@ fn benchmark_scene_and_direction_small_frame() {
     view.window_top = 15;
     let block = CameraBlock::orthographic(8, &view).unwrap();
     check("fractal L=8 bench direction", &scene, &block);
+}
+
+#[test]
+fn object_order_where_it_fits_rays_elsewhere() {
+    // (scene, levels, view, tree, projection, expected MODE)
+    let fractal8 = build::fractal(8).unwrap();
+    let bench = View::new([57, -42, 71], 64, 64);
+    assert_eq!(
+        check_mode(
+            "fractal L=8 64x64",
+            &fractal8,
+            &ortho(8, [57, -42, 71], 64, 64)
+        )
+        .1,
+        1
+    );
+    // Voxels several dots wide: no 4x4 windows, every leaf dot by dot.
+    let boxes4 = build::named("boxes", 4).unwrap();
+    assert_eq!(
+        check_mode(
+            "boxes L=4 200x150",
+            &boxes4,
+            &ortho(4, [3, -2, 5], 200, 150)
+        )
+        .1,
+        1
+    );
+    // The largest frame.
+    let sphere5 = build::named("sphere", 5).unwrap();
+    assert_eq!(
+        check_mode(
+            "sphere L=5 400x286",
+            &sphere5,
+            &ortho(5, [-4, -3, 2], 400, 286)
+        )
+        .1,
+        1
+    );
+    // Zoomed in: cells cross the frame's edges, windows at the edge fall back.
+    let fractal6 = build::fractal(6).unwrap();
+    let zoom = View {
+        zoom: 3.3,
+        window_left: 101,
+        window_top: 3,
+        ..View::new([5, -7, 3], 72, 56)
+    };
+    let block = CameraBlock::orthographic(6, &zoom).unwrap();
+    assert_eq!(check_mode("fractal L=6 zoom 3.3", &fractal6, &block).1, 1);
+    // A 27 KB scene leaves no room for the tables: the ray path with tile lists.
+    let sphere7 = build::named("sphere", 7).unwrap();
+    assert_eq!(
+        check_mode(
+            "sphere L=7 64x64",
+            &sphere7,
+            &ortho(7, [57, -42, 71], 64, 64)
+        )
+        .1,
+        0
+    );
+    // Bintrees, perspective and parallel axes are traced ray by ray.
+    let b = CameraBlock::orthographic(8, &bench).unwrap();
+    assert_eq!(
+        check_mode("fractal L=8 bintree", &fractal8.to_bintree(), &b).1,
+        0
+    );
+    let p = CameraBlock::perspective(6, &View::new([5, -7, 3], 48, 40)).unwrap();
+    assert_eq!(check_mode("fractal L=6 persp", &fractal6, &p).1, 0);
+    assert_eq!(
+        check_mode(
+            "fractal L=6 along x",
+            &fractal6,
+            &ortho(6, [1, 0, 0], 48, 40)
+        )
+        .1,
+        0
+    );
+}
+
+#[test]
+fn object_order_over_many_directions() {
+    // Directions from a fixed linear congruential sequence, components -9..=9: many
+    // fractions of the screen steps, so the child box tables and windows see every
+    // sixteenth.
+    let fractal = build::fractal(6).unwrap();
+    let boxes = build::named("boxes", 6).unwrap();
+    let mut seed = 1990u32;
+    let mut next = || {
+        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        ((seed >> 16) % 19) as i32 - 9
+    };
+    let mut done = 0;
+    while done < 24 {
+        let dir = [next(), next(), next()];
+        let Ok(block) = CameraBlock::orthographic(6, &View::new(dir, 40, 32)) else {
+            continue;
+        };
+        check(&format!("fractal L=6 {dir:?}"), &fractal, &block);
+        check(&format!("boxes L=6 {dir:?}"), &boxes, &block);
+        done += 1;
+    }
 }

@@ -3,8 +3,10 @@
 //! benchmark.
 //!
 //! The guest reads the camera block at 034000 and the encoded scene at 034400 (the
-//! program's header), draws each dot into KGD VRAM as soon as its ray is traced, keeps the
-//! number of finished rows in ROWS (001004) and ends with HALT, STAT (001002) = 1 when done.
+//! program's header) and draws into KGD VRAM as it goes: an orthographic octree frame in
+//! object order where its tables fit (MODE 001006 = 1; the picture forms front to back),
+//! other frames ray by ray, each dot as soon as its ray is traced, with the number of
+//! finished rows in ROWS (001004). It ends with HALT, STAT (001002) = 1 when done.
 //! Both sides draw the same dots (tests/tracer_diff.rs checks it byte for byte), and both
 //! pictures are composed the same way: the VRAM with KGD CR = 140000 (graphics on, text
 //! off, hardware.md 4.1), so the two PNGs are identical.
@@ -12,8 +14,10 @@
 //! Choices made here: the frame is centred on the 400x286 KGD screen; the default scene is
 //! 128^3 (`--levels 7`), because a 256^3 sphere does not fit the 16-bit scene encoding; the
 //! CPU clock is the board's 8 MHz (hardware.md 1.5, UNCONFIRMED for real hardware), so
-//! "emulated seconds" are at 8 MHz. Nodes visited per ray come from the reference's
-//! counters (`tracer::Stats`) of the same frame: the guest runs the same traversal.
+//! "emulated seconds" are at 8 MHz. Nodes visited come from the reference's counters
+//! (`tracer::Stats`) of the same frame and method: per ray for a frame traced ray by ray
+//! (the guest runs the same traversal), interior nodes walked for one drawn in object order
+//! ([`tracer::render_splat`]; the guest walks at least those).
 
 use crate::demo::default_window;
 use crate::window::{self, Speed, WindowOpts};
@@ -37,6 +41,10 @@ const GUEST_RAM_END: usize = 0o160000;
 const GUEST_STAT: usize = 0o1002;
 /// ROWS word: rows finished.
 const GUEST_ROWS: usize = 0o1004;
+/// MODE word: 1 if the frame is drawn in object order.
+const GUEST_MODE: usize = 0o1006;
+/// OPTS word, set before the start: bit 0 = ray by ray only.
+const GUEST_OPTS: usize = 0o1010;
 /// KGD CR with graphics on and the text hidden.
 const CR_GRAPHICS_ONLY: u16 = 0o140000;
 
@@ -76,6 +84,9 @@ pub struct TraceArgs {
     /// Render natively with the Rust reference instead of the emulated DVK-3.
     #[arg(long)]
     pub reference: bool,
+    /// Guest: trace ray by ray even where the frame could be drawn in object order.
+    #[arg(long, conflicts_with = "reference")]
+    pub rays: bool,
     /// No window: progress on stderr.
     #[arg(long)]
     pub headless: bool,
@@ -141,8 +152,9 @@ pub fn setup(args: &TraceArgs) -> Result<(Scene, CameraBlock)> {
     Ok((scene, block))
 }
 
-/// A machine with the guest tracer loaded, the block and the scene in place, ready to run.
-pub fn guest_machine(scene: &Scene, block: &CameraBlock) -> Result<Machine> {
+/// A machine with the guest tracer loaded, the block and the scene in place, ready to run;
+/// `rays_only` has it trace ray by ray even where object order applies.
+pub fn guest_machine(scene: &Scene, block: &CameraBlock, rays_only: bool) -> Result<Machine> {
     let p = dvk_roms::get("tracer").ok_or_else(|| anyhow!("roms/tracer is not built"))?;
     let start = p
         .start
@@ -165,6 +177,7 @@ pub fn guest_machine(scene: &Scene, block: &CameraBlock) -> Result<Machine> {
         m.board.mem[a..a + 2].copy_from_slice(&w.to_le_bytes());
     }
     m.board.mem[GUEST_SCENE..GUEST_SCENE + bytes.len()].copy_from_slice(&bytes);
+    m.board.mem[GUEST_OPTS..GUEST_OPTS + 2].copy_from_slice(&u16::from(rays_only).to_le_bytes());
     m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
     m.cpu.start_user(start, 0o340);
     Ok(m)
@@ -174,13 +187,13 @@ fn mem_word(m: &Machine, a: usize) -> u16 {
     u16::from_le_bytes([m.board.mem[a], m.board.mem[a + 1]])
 }
 
-/// Runs the guest to its HALT; `progress(rows)` is called between slices of emulated time.
-/// Returns the cycles taken.
-pub fn run_guest(m: &mut Machine, mut progress: impl FnMut(u16)) -> Result<u64> {
+/// Runs the guest to its HALT; `progress(rows, object_order)` is called between slices of
+/// emulated time. Returns the cycles taken.
+pub fn run_guest(m: &mut Machine, mut progress: impl FnMut(u16, bool)) -> Result<u64> {
     let slice = CPU_HZ / 4;
     loop {
         m.run_for(slice);
-        progress(mem_word(m, GUEST_ROWS));
+        progress(mem_word(m, GUEST_ROWS), mem_word(m, GUEST_MODE) == 1);
         if let Some(stop) = m.take_stop() {
             let stat = mem_word(m, GUEST_STAT);
             if !matches!(stop, pdp11::Stop::HaltMode { .. }) || stat != 1 {
@@ -215,15 +228,32 @@ fn write_png(m: &Machine, path: &Path) -> Result<()> {
         .with_context(|| format!("writing {}", path.display()))
 }
 
-fn report(what: &str, block: &CameraBlock, stats: &Stats, cycles: Option<u64>, host: f64) {
+/// How a frame was drawn, for the report.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Method {
+    Rays,
+    ObjectOrder,
+}
+
+fn report(
+    what: &str,
+    block: &CameraBlock,
+    stats: &Stats,
+    method: Method,
+    cycles: Option<u64>,
+    host: f64,
+) {
     let rays = u64::from(block.width) * u64::from(block.height);
-    let mut line = format!(
-        "{what}: {}x{} {} rays, {:.2} nodes/ray",
-        block.width,
-        block.height,
-        rays,
-        stats.nodes_per_ray()
-    );
+    let mut line = format!("{what}: {}x{} {} rays, ", block.width, block.height, rays);
+    let _ = match method {
+        Method::Rays => write!(line, "ray by ray, {:.2} nodes/ray", stats.nodes_per_ray()),
+        Method::ObjectOrder => write!(
+            line,
+            "object order, {} interior nodes walked ({:.2} per ray)",
+            stats.nodes,
+            stats.nodes_per_ray()
+        ),
+    };
     if let Some(c) = cycles {
         let _ = write!(
             line,
@@ -257,13 +287,20 @@ pub fn main(args: TraceArgs) -> Result<i32> {
         if let Some(p) = &args.png {
             write_png(&m, p)?;
         }
-        report("reference", &block, &reference.stats, None, host);
+        report(
+            "reference",
+            &block,
+            &reference.stats,
+            Method::Rays,
+            None,
+            host,
+        );
         if args.headless {
             return Ok(0);
         }
         return window::run(m, default_window());
     }
-    let mut m = guest_machine(&scene, &block)?;
+    let mut m = guest_machine(&scene, &block, args.rays)?;
     if !args.headless {
         if args.png.is_some() {
             bail!("--png needs --headless (in the window, F10 writes a screenshot)");
@@ -277,10 +314,14 @@ pub fn main(args: TraceArgs) -> Result<i32> {
     let t = Instant::now();
     let h = block.height;
     let mut shown = None;
-    let cycles = run_guest(&mut m, |rows| {
-        if shown != Some(rows) {
-            shown = Some(rows);
-            eprint!("\rtracing: row {rows}/{h}");
+    let cycles = run_guest(&mut m, |rows, object_order| {
+        if shown != Some((rows, object_order)) {
+            shown = Some((rows, object_order));
+            if object_order && rows < h {
+                eprint!("\rtracing in object order");
+            } else {
+                eprint!("\rtracing: row {rows}/{h}      ");
+            }
             let _ = std::io::stderr().flush();
         }
     })?;
@@ -289,7 +330,26 @@ pub fn main(args: TraceArgs) -> Result<i32> {
     if let Some(p) = &args.png {
         write_png(&m, p)?;
     }
-    report("guest", &block, &reference.stats, Some(cycles), host);
+    if mem_word(&m, GUEST_MODE) == 1 {
+        let walk = tracer::render_splat(&scene, &block).context("object-order render")?;
+        report(
+            "guest",
+            &block,
+            &walk.stats,
+            Method::ObjectOrder,
+            Some(cycles),
+            host,
+        );
+    } else {
+        report(
+            "guest",
+            &block,
+            &reference.stats,
+            Method::Rays,
+            Some(cycles),
+            host,
+        );
+    }
     Ok(0)
 }
 
@@ -306,22 +366,29 @@ pub fn trace_bench() -> Result<String> {
         ..View::new([57, -42, 71], 256, 256)
     };
     let block = CameraBlock::orthographic(8, &view)?;
-    let mut m = guest_machine(&scene, &block)?;
-    let t = Instant::now();
-    let cycles = run_guest(&mut m, |_| {})?;
-    let host = t.elapsed().as_secs_f64();
     let want = tracer::render_kgd(&scene, &block)?;
-    if m.board.kgd.vram[..] != want[..] {
-        bail!("benchmark picture differs from the reference");
+    for rays_only in [false, true] {
+        let mut m = guest_machine(&scene, &block, rays_only)?;
+        let t = Instant::now();
+        let cycles = run_guest(&mut m, |_, _| {})?;
+        let host = t.elapsed().as_secs_f64();
+        if m.board.kgd.vram[..] != want[..] {
+            bail!("benchmark picture differs from the reference");
+        }
+        let (how, stats) = if mem_word(&m, GUEST_MODE) == 1 {
+            let s = tracer::render_splat(&scene, &block)?.stats;
+            ("object order", format!("{} interior nodes walked", s.nodes))
+        } else {
+            let s = tracer::render(&scene, &block)?.stats;
+            ("ray by ray", format!("{:.2} nodes/ray", s.nodes_per_ray()))
+        };
+        let _ = writeln!(
+            out,
+            "guest (K1801VM2, 8 MHz), {how}: fractal 256^3 octree, 256x256 ortho: {:.1} emulated s ({cycles} cycles, {:.0} cycles/ray, {stats}); article: 10-20 s at about 256 on an MC68020; host {host:.1} s",
+            cycles as f64 / CPU_HZ as f64,
+            cycles as f64 / 65536.0,
+        );
     }
-    let stats = tracer::render(&scene, &block)?.stats;
-    let _ = writeln!(
-        out,
-        "guest (K1801VM2, 8 MHz): fractal 256^3 octree, 256x256 ortho: {:.1} emulated s ({cycles} cycles, {:.0} cycles/ray, {:.2} nodes/ray); article: 10-20 s at about 256 on an MC68020; host {host:.1} s",
-        cycles as f64 / CPU_HZ as f64,
-        cycles as f64 / 65536.0,
-        stats.nodes_per_ray()
-    );
     let f = tracer::bench_native(&tracer::BenchConfig {
         levels: 8,
         resolution: 256,

@@ -706,9 +706,31 @@ fn trace_guest_and_reference_pictures_are_identical() {
         let out = dvk(&args);
         assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
         let err = text(&out.stderr);
+        let how = if camera == "ortho" {
+            "object order"
+        } else {
+            "ray by ray"
+        };
         assert!(
-            err.contains("emulated") && err.contains("nodes/ray"),
+            err.contains("emulated") && err.contains(how) && err.contains("ray"),
             "{err}"
+        );
+        // --rays: the same picture ray by ray.
+        let rays = tmp(&format!("trace-{scene}-rays.png"));
+        let mut args: Vec<&str> = common.to_vec();
+        args.push(rays.to_str().unwrap());
+        args.push("--rays");
+        let out = dvk(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("ray by ray") && err.contains("nodes/ray"),
+            "{err}"
+        );
+        assert_eq!(
+            std::fs::read(&guest).unwrap(),
+            std::fs::read(&rays).unwrap(),
+            "{scene} {camera}: --rays draws the same picture"
         );
         let mut args: Vec<&str> = common.to_vec();
         args.push(reference.to_str().unwrap());

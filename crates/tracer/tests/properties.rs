@@ -1,12 +1,12 @@
 //! Property tests: random scenes and views keep the octree and bintree pictures equal, the
-//! coherent renderer equal to the plain one, the encoding reversible, and malformed input
-//! an error rather than a panic.
+//! coherent and object-order renderers equal to the plain one, the encoding reversible, and
+//! malformed input an error rather than a panic.
 
 use proptest::prelude::*;
 use tracer::camera::{BLOCK_WORDS, CameraBlock, View};
 use tracer::render::render;
 use tracer::trace::{Stats, trace};
-use tracer::{Scene, VoxelBox, build, decode, render_coherent};
+use tracer::{Scene, VoxelBox, build, decode, render_coherent, render_splat};
 
 const LEVELS: u32 = 4;
 
@@ -59,6 +59,14 @@ proptest! {
     fn coherent_equals_plain(scene in scene_strategy(), dir in dir_strategy()) {
         let block = CameraBlock::orthographic(LEVELS, &View::new(dir, 40, 30)).unwrap();
         prop_assert_eq!(render_coherent(&scene, &block).unwrap().frame, render(&scene, &block).unwrap().frame);
+    }
+
+    #[test]
+    fn object_order_equals_plain(scene in scene_strategy(), dir in dir_strategy(), zoom in 0.5f64..4.0, bintree in any::<bool>()) {
+        let view = View { zoom, ..View::new(dir, 37, 29) };
+        let block = CameraBlock::orthographic(LEVELS, &view).unwrap();
+        let s = if bintree { scene.to_bintree() } else { scene };
+        prop_assert_eq!(render_splat(&s, &block).unwrap().frame, render(&s, &block).unwrap().frame);
     }
 
     #[test]
