@@ -1,7 +1,7 @@
 //! The guest ray tracer (roms/tracer/tracer.mac) against the Rust reference (crate tracer).
 //!
 //! For each case the test encodes the scene and the camera block, writes them at the
-//! guest's fixed addresses (camera block 034000, scene 034400: the program's header), runs
+//! guest's fixed addresses (camera block 036000, scene 036400: the program's header), runs
 //! the emulated DVK-3 to the program's HALT and compares the 16384 bytes of KGD VRAM with
 //! `tracer::render_kgd` byte for byte. On a mismatch the scene, tree kind, camera and the
 //! first differing byte (with its screen row and dot column) are printed.
@@ -18,8 +18,8 @@ use tracer::camera::{CameraBlock, Projection, View};
 use tracer::{Scene, build};
 
 /// Where the program expects the camera block and the scene (tracer.mac header).
-const CAM: usize = 0o34000;
-const SCENE: usize = 0o34400;
+const CAM: usize = 0o36000;
+const SCENE: usize = 0o36400;
 const STAT: usize = 0o1002;
 /// 1 if the guest drew the frame in object order (SPLAT), 0 if ray by ray.
 const MODE: usize = 0o1006;

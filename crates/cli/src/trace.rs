@@ -2,7 +2,7 @@
 //! roms/tracer/tracer.mac) or natively (`--reference`, crate tracer), and the guest
 //! benchmark.
 //!
-//! The guest reads the camera block at 034000 and the encoded scene at 034400 (the
+//! The guest reads the camera block at 036000 and the encoded scene at 036400 (the
 //! program's header) and draws into KGD VRAM as it goes: an orthographic octree frame in
 //! object order where its tables fit (MODE 001006 = 1; the picture forms front to back),
 //! other frames ray by ray, each dot as soon as its ray is traced, with the number of
@@ -32,9 +32,9 @@ use tracer::camera::{CameraBlock, Projection, View};
 use tracer::{Scene, Stats, TreeKind, build};
 
 /// Camera block address of the guest program (tracer.mac header).
-pub const GUEST_CAMERA: usize = 0o34000;
+pub const GUEST_CAMERA: usize = 0o36000;
 /// Encoded scene address of the guest program.
-pub const GUEST_SCENE: usize = 0o34400;
+pub const GUEST_SCENE: usize = 0o36400;
 /// First address above the guest's RAM for the scene.
 const GUEST_RAM_END: usize = 0o160000;
 /// STAT word: 1 when the picture is done.
