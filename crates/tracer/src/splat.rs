@@ -27,6 +27,12 @@
 //!   the box widened by [`MARGIN`] holds every dot centre the cell's rays pass through.
 //!
 //! Blocks without screen geometry (perspective, parallel axes) go to [`crate::render()`].
+//!
+//! The guest (roms/tracer/splat.mac) walks the same cells in the same order and applies the
+//! same exact test; what it adds only skips work and never changes a dot: a child's box read
+//! from a table of the parent corner's sixteenths (a superset of the exact box), and a 4x4
+//! window of dots for nodes whose children are voxels. It needs room for its tables beside
+//! the scene, and traces ray by ray where there is none.
 
 use crate::camera::{CameraBlock, ScreenGeometry};
 use crate::render::{BAYER, Frame, Render, RenderError, render};
