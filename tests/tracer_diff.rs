@@ -358,3 +358,77 @@ fn object_order_over_many_directions() {
         done += 1;
     }
 }
+
+#[test]
+fn object_order_tiny_frames_and_strong_zoom() {
+    // Frames whose open-dot bitmap has an odd number of bytes, one-dot-wide frames, and
+    // zooms at which only one of a depth's two child box tables fits in bytes.
+    let boxes = build::named("boxes", 6).unwrap();
+    let fractal = build::fractal(6).unwrap();
+    for (w, h) in [(1, 1), (3, 5), (17, 7), (1, 40), (40, 1)] {
+        let view = View {
+            window_left: 399 - w,
+            window_top: 285 - h,
+            ..View::new([4, -3, 5], w, h)
+        };
+        let block = CameraBlock::orthographic(6, &view).unwrap();
+        assert_eq!(check_mode(&format!("boxes {w}x{h}"), &boxes, &block).1, 1);
+        check(&format!("fractal {w}x{h}"), &fractal, &block);
+    }
+    let sphere = build::named("sphere", 5).unwrap();
+    for zoom in [20.0, 60.0, 200.0] {
+        let view = View {
+            zoom,
+            ..View::new(View::direction_from_angles(35.0, 30.0), 64, 64)
+        };
+        let block = CameraBlock::orthographic(5, &view).unwrap();
+        check(&format!("sphere L=5 zoom {zoom}"), &sphere, &block);
+        check(
+            &format!("boxes L=6 zoom {zoom}"),
+            &boxes,
+            &block_for(6, &view),
+        );
+    }
+}
+
+fn block_for(levels: u32, view: &View) -> CameraBlock {
+    CameraBlock::orthographic(levels, view).unwrap()
+}
+
+#[test]
+fn object_order_random_views() {
+    // Random frame sizes, windows, zooms, directions and scenes from a fixed sequence.
+    let scenes = [
+        build::named("boxes", 5).unwrap(),
+        build::fractal(6).unwrap(),
+        build::named("sphere", 5).unwrap(),
+        build::named("terrain", 5).unwrap(),
+    ];
+    let mut seed = 0x1990_2026u32;
+    let mut next = |n: u32| {
+        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        (seed >> 8) % n
+    };
+    let mut done = 0;
+    while done < 40 {
+        let scene = &scenes[next(4) as usize];
+        let dir = [0, 1, 2].map(|_| next(41) as i32 - 20);
+        let (w, h) = (1 + next(64) as u16, 1 + next(48) as u16);
+        let zoom = [0.6, 1.0, 1.5, 3.0, 9.0, 40.0][next(6) as usize];
+        let view = View {
+            zoom,
+            window_left: next(u32::from(401 - w)) as u16,
+            window_top: next(u32::from(287 - h)) as u16,
+            ..View::new(dir, w, h)
+        };
+        let Ok(block) = CameraBlock::orthographic(scene.levels(), &view) else {
+            continue;
+        };
+        check(
+            &format!("{dir:?} {w}x{h} zoom {zoom} L={}", scene.levels()),
+            scene,
+            &block,
+        );
+        done += 1;
+    }
+}
