@@ -397,9 +397,10 @@ pub fn trace_bench() -> Result<String> {
     })?;
     let _ = writeln!(
         out,
-        "native (one thread): sphere 256^3, 256x256 ortho: integer {:.1} Mrays/s coherent, {:.1} Mrays/s plain, float {:.1} Mrays/s ({:.2}x)",
+        "native (one thread): sphere 256^3, 256x256 ortho: integer {:.1} Mrays/s coherent, {:.1} Mrays/s plain, object order {:.1} M dots/s, float {:.1} Mrays/s ({:.2}x)",
         f.int_mrays(),
         f.int_plain_mrays(),
+        f.splat_mdots(),
         f.float_mrays(),
         f.speedup()
     );

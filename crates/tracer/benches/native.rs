@@ -69,6 +69,11 @@ fn main() -> ExitCode {
                 f.int_plain_mrays()
             );
             println!(
+                "object-order renderer (same picture): {:.3} s  {:.2} M dots/s",
+                f.splat_seconds,
+                f.splat_mdots()
+            );
+            println!(
                 "float baseline: {:.3} s  {:.2} Mrays/s  {:.2} nodes/ray",
                 f.float_seconds,
                 f.float_mrays(),

@@ -2,7 +2,8 @@
 //! one thread, the integer tracer against the float baseline in the same run.
 //!
 //! Both sides trace the same block's rays. The integer side renders shaded dots with ray
-//! coherence ([`crate::coherent`]), and is also timed without it ([`mod@crate::render`]); the
+//! coherence ([`crate::coherent`]), and is also timed without it ([`mod@crate::render`])
+//! and in object order ([`crate::splat`], the same dots with the work shared); the
 //! float side steps its origins by float
 //! additions and runs the Revelles traversal ([`crate::float`]). Scene building is not
 //! timed. Each side is timed over whole frames, the best of `repeats` runs.
@@ -14,6 +15,7 @@ use crate::camera::{CameraBlock, CameraError, View};
 use crate::coherent::render_coherent;
 use crate::float::{FloatRay, ortho_float_rays, trace_float};
 use crate::render::{RenderError, render};
+use crate::splat::render_splat;
 use crate::trace::Stats;
 
 /// What to measure.
@@ -49,6 +51,9 @@ pub struct BenchFigures {
     pub int_seconds: f64,
     /// Best integer frame time without ray coherence (every ray from the root), seconds.
     pub int_plain_seconds: f64,
+    /// Best frame time of the object-order renderer ([`crate::render_splat`]), seconds:
+    /// the same picture, the work shared between rays.
+    pub splat_seconds: f64,
     /// Best float frame time, seconds.
     pub float_seconds: f64,
     /// Integer counters of one frame.
@@ -70,6 +75,12 @@ impl BenchFigures {
     #[must_use]
     pub fn int_mrays(&self) -> f64 {
         self.rays as f64 / self.int_seconds / 1e6
+    }
+
+    /// Object-order renderer, million dots (ray results) per second.
+    #[must_use]
+    pub fn splat_mdots(&self) -> f64 {
+        self.rays as f64 / self.splat_seconds / 1e6
     }
 
     /// Float baseline, million rays per second.
@@ -111,8 +122,12 @@ pub fn bench_native(config: &BenchConfig) -> Result<BenchFigures, BenchError> {
     let repeats = config.repeats.max(1);
     let mut int_seconds = f64::INFINITY;
     let mut int_plain_seconds = f64::INFINITY;
+    let mut splat_seconds = f64::INFINITY;
     let mut int_stats = Stats::default();
     for _ in 0..repeats {
+        let t = Instant::now();
+        std::hint::black_box(render_splat(&scene, &block)?);
+        splat_seconds = splat_seconds.min(t.elapsed().as_secs_f64());
         let t = Instant::now();
         let r = render_coherent(&scene, &block)?;
         int_seconds = int_seconds.min(t.elapsed().as_secs_f64());
@@ -156,6 +171,7 @@ pub fn bench_native(config: &BenchConfig) -> Result<BenchFigures, BenchError> {
         rays,
         int_seconds,
         int_plain_seconds,
+        splat_seconds,
         float_seconds,
         int_stats,
         float_stats,
