@@ -85,6 +85,23 @@ fn check_mode(what: &str, scene: &Scene, block: &CameraBlock) -> (Vec<u8>, u16) 
     (got, mode)
 }
 
+/// [`check_mode`], and the MODE must be `want` (1 = object order, 0 = ray by ray).
+fn expect_mode(what: &str, scene: &Scene, block: &CameraBlock, want: u16) {
+    let mode = check_mode(what, scene, block).1;
+    assert_eq!(mode, want, "{what}: MODE {mode}, expected {want}");
+}
+
+/// The fixed pseudo-random sequence of the sweeps: a linear congruential generator.
+struct Lcg(u32);
+
+impl Lcg {
+    /// The next value in `0..n`.
+    fn below(&mut self, n: u32) -> u32 {
+        self.0 = self.0.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        (self.0 >> 8) % n
+    }
+}
+
 fn check_opts(what: &str, scene: &Scene, block: &CameraBlock, opts: u16) -> (Vec<u8>, u16) {
     let want = tracer::render_kgd(scene, block).unwrap();
     let bytes = scene.encode().unwrap();
@@ -261,39 +278,29 @@ fn benchmark_scene_and_direction_small_frame() {
 
 #[test]
 fn object_order_where_it_fits_rays_elsewhere() {
-    // (scene, levels, view, tree, projection, expected MODE)
     let fractal8 = build::fractal(8).unwrap();
     let bench = View::new([57, -42, 71], 64, 64);
-    assert_eq!(
-        check_mode(
-            "fractal L=8 64x64",
-            &fractal8,
-            &ortho(8, [57, -42, 71], 64, 64)
-        )
-        .1,
-        1
+    expect_mode(
+        "fractal L=8 64x64",
+        &fractal8,
+        &ortho(8, [57, -42, 71], 64, 64),
+        1,
     );
     // Voxels several dots wide: no 4x4 windows, every leaf dot by dot.
     let boxes4 = build::named("boxes", 4).unwrap();
-    assert_eq!(
-        check_mode(
-            "boxes L=4 200x150",
-            &boxes4,
-            &ortho(4, [3, -2, 5], 200, 150)
-        )
-        .1,
-        1
+    expect_mode(
+        "boxes L=4 200x150",
+        &boxes4,
+        &ortho(4, [3, -2, 5], 200, 150),
+        1,
     );
     // The largest frame.
     let sphere5 = build::named("sphere", 5).unwrap();
-    assert_eq!(
-        check_mode(
-            "sphere L=5 400x286",
-            &sphere5,
-            &ortho(5, [-4, -3, 2], 400, 286)
-        )
-        .1,
-        1
+    expect_mode(
+        "sphere L=5 400x286",
+        &sphere5,
+        &ortho(5, [-4, -3, 2], 400, 286),
+        1,
     );
     // Zoomed in: cells cross the frame's edges, windows at the edge fall back.
     let fractal6 = build::fractal(6).unwrap();
@@ -304,34 +311,25 @@ fn object_order_where_it_fits_rays_elsewhere() {
         ..View::new([5, -7, 3], 72, 56)
     };
     let block = CameraBlock::orthographic(6, &zoom).unwrap();
-    assert_eq!(check_mode("fractal L=6 zoom 3.3", &fractal6, &block).1, 1);
+    expect_mode("fractal L=6 zoom 3.3", &fractal6, &block, 1);
     // A 27 KB scene leaves no room for the tables: the ray path with tile lists.
     let sphere7 = build::named("sphere", 7).unwrap();
-    assert_eq!(
-        check_mode(
-            "sphere L=7 64x64",
-            &sphere7,
-            &ortho(7, [57, -42, 71], 64, 64)
-        )
-        .1,
-        0
+    expect_mode(
+        "sphere L=7 64x64",
+        &sphere7,
+        &ortho(7, [57, -42, 71], 64, 64),
+        0,
     );
     // Bintrees, perspective and parallel axes are traced ray by ray.
     let b = CameraBlock::orthographic(8, &bench).unwrap();
-    assert_eq!(
-        check_mode("fractal L=8 bintree", &fractal8.to_bintree(), &b).1,
-        0
-    );
+    expect_mode("fractal L=8 bintree", &fractal8.to_bintree(), &b, 0);
     let p = CameraBlock::perspective(6, &View::new([5, -7, 3], 48, 40)).unwrap();
-    assert_eq!(check_mode("fractal L=6 persp", &fractal6, &p).1, 0);
-    assert_eq!(
-        check_mode(
-            "fractal L=6 along x",
-            &fractal6,
-            &ortho(6, [1, 0, 0], 48, 40)
-        )
-        .1,
-        0
+    expect_mode("fractal L=6 persp", &fractal6, &p, 0);
+    expect_mode(
+        "fractal L=6 along x",
+        &fractal6,
+        &ortho(6, [1, 0, 0], 48, 40),
+        0,
     );
 }
 
@@ -342,11 +340,8 @@ fn object_order_over_many_directions() {
     // sixteenth.
     let fractal = build::fractal(6).unwrap();
     let boxes = build::named("boxes", 6).unwrap();
-    let mut seed = 1990u32;
-    let mut next = || {
-        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
-        ((seed >> 16) % 19) as i32 - 9
-    };
+    let mut lcg = Lcg(1990);
+    let mut next = || lcg.below(19) as i32 - 9;
     let mut done = 0;
     while done < 24 {
         let dir = [next(), next(), next()];
@@ -372,7 +367,7 @@ fn object_order_tiny_frames_and_strong_zoom() {
             ..View::new([4, -3, 5], w, h)
         };
         let block = CameraBlock::orthographic(6, &view).unwrap();
-        assert_eq!(check_mode(&format!("boxes {w}x{h}"), &boxes, &block).1, 1);
+        expect_mode(&format!("boxes {w}x{h}"), &boxes, &block, 1);
         check(&format!("fractal {w}x{h}"), &fractal, &block);
     }
     let sphere = build::named("sphere", 5).unwrap();
@@ -404,11 +399,8 @@ fn object_order_random_views() {
         build::named("sphere", 5).unwrap(),
         build::named("terrain", 5).unwrap(),
     ];
-    let mut seed = 0x1990_2026u32;
-    let mut next = |n: u32| {
-        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
-        (seed >> 8) % n
-    };
+    let mut lcg = Lcg(0x1990_2026);
+    let mut next = |n: u32| lcg.below(n);
     let mut done = 0;
     while done < 40 {
         let scene = &scenes[next(4) as usize];
