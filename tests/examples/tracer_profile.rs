@@ -1,0 +1,105 @@
+//! Where the guest tracer spends its cycles: runs roms/tracer on one orthographic frame
+//! instruction by instruction and prints the cycles spent under each label of its listing
+//! (a label's share runs to the next label), with how often each label was entered.
+//!
+//! `cargo run --release -p dvk-tests --example tracer_profile -- [SCENE [LEVELS [RES [rays]]]]`
+//! (defaults: fractal 8 256, the benchmark's scene and direction; `rays` sets OPTS bit 0,
+//! ray by ray).
+
+use std::collections::HashMap;
+
+use dvk::machine::Machine;
+use tracer::build;
+use tracer::camera::{CameraBlock, View};
+
+/// The guest's fixed addresses (tracer.mac header).
+const CAM: usize = 0o36000;
+const SCENE: usize = 0o36400;
+const OPTS: usize = 0o1010;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let name = args.first().map_or("fractal", String::as_str);
+    let levels: u32 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(8);
+    let res: u16 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(256);
+    let rays = args.get(3).is_some_and(|s| s == "rays");
+    let scene = build::named(name, levels).expect("scene");
+    let view = View {
+        window_left: (400 - res.min(400)) / 2,
+        window_top: (286 - res.min(286)) / 2,
+        ..View::new([57, -42, 71], res, res.min(286))
+    };
+    let block = CameraBlock::orthographic(levels, &view).expect("camera block");
+    let p = dvk_roms::get("tracer").expect("roms/tracer");
+    let mut m = Machine::new();
+    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).expect("image");
+    for (k, w) in block.to_words().iter().enumerate() {
+        m.board.mem[CAM + 2 * k..CAM + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
+    }
+    let bytes = scene.encode().expect("encoding");
+    m.board.mem[SCENE..SCENE + bytes.len()].copy_from_slice(&bytes);
+    m.board.mem[OPTS..OPTS + 2].copy_from_slice(&u16::from(rays).to_le_bytes());
+    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
+    m.cpu.start_user(p.start.expect("start address"), 0o340);
+
+    let mut cycles: HashMap<u16, u64> = HashMap::new();
+    let mut entered: HashMap<u16, u64> = HashMap::new();
+    loop {
+        let pc = m.cpu.r[7];
+        let before = m.cpu.cycles;
+        if !m.step() {
+            break;
+        }
+        *cycles.entry(pc).or_default() += m.cpu.cycles - before;
+        *entered.entry(pc).or_default() += 1;
+        if m.take_stop().is_some() {
+            break;
+        }
+    }
+    // Labels from the listing: "line address ... NAME: ...".
+    let mut labels: Vec<(u16, String)> = p
+        .listing
+        .lines()
+        .filter_map(|line| {
+            let t: Vec<&str> = line.split_whitespace().collect();
+            let addr = u16::from_str_radix(t.get(1)?, 8).ok()?;
+            let label = t
+                .iter()
+                .skip(2)
+                .find(|s| s.ends_with(':') && !s.ends_with("$:"))?;
+            Some((addr, label.trim_end_matches(':').to_string()))
+        })
+        .collect();
+    labels.sort();
+    let mut by_label: HashMap<&str, (u64, u64)> = HashMap::new();
+    for (&pc, &c) in &cycles {
+        let i = labels.partition_point(|(a, _)| *a <= pc);
+        if i == 0 {
+            continue;
+        }
+        let (start, name) = &labels[i - 1];
+        let e = by_label.entry(name.as_str()).or_default();
+        e.0 += c;
+        e.1 += if pc == *start { entered[&pc] } else { 0 };
+    }
+    let total = m.cpu.cycles;
+    let mut rows: Vec<_> = by_label.into_iter().collect();
+    rows.sort_by_key(|(_, (c, _))| std::cmp::Reverse(*c));
+    println!(
+        "{name} L={levels} {}x{} {}: {total} cycles, {:.1} emulated s at 8 MHz",
+        block.width,
+        block.height,
+        if rays {
+            "ray by ray"
+        } else {
+            "as the guest chooses"
+        },
+        total as f64 / 8e6
+    );
+    for (label, (c, n)) in rows.iter().take(30) {
+        println!(
+            "{label:8} {c:>12} {:5.1}%  entered {n}",
+            *c as f64 * 100.0 / total as f64
+        );
+    }
+}
