@@ -1,7 +1,7 @@
 //! The guest ray tracer (roms/tracer/tracer.mac) against the Rust reference (crate tracer).
 //!
-//! For each case the test encodes the scene and the camera block, writes them at the
-//! guest's fixed addresses (camera block 036000, scene 036400: the program's header), runs
+//! For each case the test encodes the scene and the camera block, writes them where the
+//! program's header words CAMA and SCNA say, runs
 //! the emulated DVK-3 to the program's HALT and compares the 16384 bytes of KGD VRAM with
 //! `tracer::render_kgd` byte for byte. On a mismatch the scene, tree kind, camera and the
 //! first differing byte (with its screen row and dot column) are printed.
@@ -17,9 +17,9 @@ use dvk::Machine;
 use tracer::camera::{CameraBlock, Projection, View};
 use tracer::{Scene, build};
 
-/// Where the program expects the camera block and the scene (tracer.mac header).
-const CAM: usize = 0o36000;
-const SCENE: usize = 0o36400;
+/// The header words that say where the program expects the camera block and the scene.
+const CAMA: u16 = 0o1012;
+const SCNA: u16 = 0o1014;
 const STAT: usize = 0o1002;
 /// 1 if the guest drew the frame in object order (SPLAT), 0 if ray by ray.
 const MODE: usize = 0o1006;
@@ -41,17 +41,19 @@ fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
 /// [`run_guest`] with the OPTS word `opts`; also returns the MODE word.
 fn run_guest_mode(scene: &[u8], block: &[u16], opts: u16) -> (Vec<u8>, u16, u64, u16) {
     let p = dvk_roms::get("tracer").expect("roms/tracer is built into dvk_roms");
+    let cam = usize::from(p.word(CAMA).expect("CAMA"));
+    let at = usize::from(p.word(SCNA).expect("SCNA"));
     let mut m = Machine::new();
     dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).unwrap();
     for (k, w) in block.iter().enumerate() {
-        m.board.mem[CAM + 2 * k..CAM + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
+        m.board.mem[cam + 2 * k..cam + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
     }
     assert!(
-        SCENE + scene.len() <= 0o160000,
+        at + scene.len() <= 0o155200,
         "scene of {} bytes does not fit",
         scene.len()
     );
-    m.board.mem[SCENE..SCENE + scene.len()].copy_from_slice(scene);
+    m.board.mem[at..at + scene.len()].copy_from_slice(scene);
     m.board.mem[OPTS..OPTS + 2].copy_from_slice(&opts.to_le_bytes());
     m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
     m.cpu

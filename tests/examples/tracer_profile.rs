@@ -12,9 +12,7 @@ use dvk::machine::Machine;
 use tracer::build;
 use tracer::camera::{CameraBlock, View};
 
-/// The guest's fixed addresses (tracer.mac header).
-const CAM: usize = 0o36000;
-const SCENE: usize = 0o36400;
+/// The guest's OPTS word (tracer.mac header).
 const OPTS: usize = 0o1010;
 
 fn main() {
@@ -31,13 +29,15 @@ fn main() {
     };
     let block = CameraBlock::orthographic(levels, &view).expect("camera block");
     let p = dvk_roms::get("tracer").expect("roms/tracer");
+    let cam = usize::from(p.word(0o1012).expect("CAMA"));
+    let at = usize::from(p.word(0o1014).expect("SCNA"));
     let mut m = Machine::new();
     dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).expect("image");
     for (k, w) in block.to_words().iter().enumerate() {
-        m.board.mem[CAM + 2 * k..CAM + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
+        m.board.mem[cam + 2 * k..cam + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
     }
     let bytes = scene.encode().expect("encoding");
-    m.board.mem[SCENE..SCENE + bytes.len()].copy_from_slice(&bytes);
+    m.board.mem[at..at + bytes.len()].copy_from_slice(&bytes);
     m.board.mem[OPTS..OPTS + 2].copy_from_slice(&u16::from(rays).to_le_bytes());
     m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
     m.cpu.start_user(p.start.expect("start address"), 0o340);

@@ -2,8 +2,8 @@
 //! roms/tracer/tracer.mac) or natively (`--reference`, crate tracer), and the guest
 //! benchmark.
 //!
-//! The guest reads the camera block at 036000 and the encoded scene at 036400 (the
-//! program's header) and draws into KGD VRAM as it goes: an orthographic octree frame in
+//! The guest reads the camera block and the encoded scene where the words CAMA (001012) and
+//! SCNA (001014) of its header say, and draws into KGD VRAM as it goes: an orthographic octree frame in
 //! object order where its tables fit (MODE 001006 = 1; the picture forms front to back),
 //! other frames ray by ray, each dot as soon as its ray is traced, with the number of
 //! finished rows in ROWS (001004). It ends with HALT, STAT (001002) = 1 when done.
@@ -31,12 +31,12 @@ use std::time::Instant;
 use tracer::camera::{CameraBlock, Projection, View};
 use tracer::{Scene, Stats, TreeKind, build};
 
-/// Camera block address of the guest program (tracer.mac header).
-pub const GUEST_CAMERA: usize = 0o36000;
-/// Encoded scene address of the guest program.
-pub const GUEST_SCENE: usize = 0o36400;
-/// First address above the guest's RAM for the scene.
-const GUEST_RAM_END: usize = 0o160000;
+/// CAMA word of the guest program's header: where the camera block goes.
+pub const GUEST_CAMA: u16 = 0o1012;
+/// SCNA word: where the encoded scene goes.
+pub const GUEST_SCNA: u16 = 0o1014;
+/// The guest's frames start here; the scene must end at or below (tracer.mac FRAMES).
+const GUEST_SCENE_END: usize = 0o155200;
 /// STAT word: 1 when the picture is done.
 const GUEST_STAT: usize = 0o1002;
 /// ROWS word: rows finished.
@@ -159,24 +159,30 @@ pub fn guest_machine(scene: &Scene, block: &CameraBlock, rays_only: bool) -> Res
     let start = p
         .start
         .ok_or_else(|| anyhow!("roms/tracer has no .END start address"))?;
+    let header = |a: u16, what: &str| {
+        p.word(a)
+            .map(usize::from)
+            .ok_or_else(|| anyhow!("roms/tracer has no {what} word at {a:06o}"))
+    };
+    let camera = header(GUEST_CAMA, "CAMA")?;
+    let at = header(GUEST_SCNA, "SCNA")?;
     let bytes = scene.encode().context("encoding the scene")?;
-    if GUEST_SCENE + bytes.len() > GUEST_RAM_END {
+    if at + bytes.len() > GUEST_SCENE_END {
         bail!(
-            "the encoded {} takes {} bytes; the guest has room for {} at {:06o}: use fewer levels",
+            "the encoded {} takes {} bytes; the guest has room for {} at {at:06o}: use fewer levels",
             scene.kind().name(),
             bytes.len(),
-            GUEST_RAM_END - GUEST_SCENE,
-            GUEST_SCENE
+            GUEST_SCENE_END.saturating_sub(at),
         );
     }
     let mut m = Machine::new();
     dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base)
         .context("loading roms/tracer")?;
     for (k, w) in block.to_words().iter().enumerate() {
-        let a = GUEST_CAMERA + 2 * k;
+        let a = camera + 2 * k;
         m.board.mem[a..a + 2].copy_from_slice(&w.to_le_bytes());
     }
-    m.board.mem[GUEST_SCENE..GUEST_SCENE + bytes.len()].copy_from_slice(&bytes);
+    m.board.mem[at..at + bytes.len()].copy_from_slice(&bytes);
     m.board.mem[GUEST_OPTS..GUEST_OPTS + 2].copy_from_slice(&u16::from(rays_only).to_le_bytes());
     m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
     m.cpu.start_user(start, 0o340);

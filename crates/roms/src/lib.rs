@@ -17,9 +17,34 @@ pub struct Program {
     pub listing: &'static str,
 }
 
+impl Program {
+    /// The word the image places at `addr` (even), or `None` outside the image.
+    #[must_use]
+    pub fn word(&self, addr: u16) -> Option<u16> {
+        let i = usize::from(addr.checked_sub(self.base)?);
+        let b = self.image.get(i..i + 2)?;
+        (addr % 2 == 0).then(|| u16::from_le_bytes([b[0], b[1]]))
+    }
+}
+
 include!(concat!(env!("OUT_DIR"), "/programs.rs"));
 
 /// The program assembled from `roms/NAME/NAME.mac`.
 pub fn get(name: &str) -> Option<&'static Program> {
     PROGRAMS.iter().find(|p| p.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn words_of_the_image() {
+        let p = get("tracer").expect("roms/tracer is built");
+        // START: BR GO, a branch forward.
+        assert_eq!(p.word(p.base).map(|w| w & 0o177400), Some(0o000400));
+        assert_eq!(p.word(p.base + 1), None);
+        assert_eq!(p.word(p.base - 2), None);
+        assert_eq!(p.word(p.base + p.image.len() as u16), None);
+    }
 }
