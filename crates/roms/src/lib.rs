@@ -23,7 +23,8 @@ impl Program {
     pub fn word(&self, addr: u16) -> Option<u16> {
         let i = usize::from(addr.checked_sub(self.base)?);
         let b = self.image.get(i..i + 2)?;
-        addr.is_multiple_of(2).then(|| u16::from_le_bytes([b[0], b[1]]))
+        addr.is_multiple_of(2)
+            .then(|| u16::from_le_bytes([b[0], b[1]]))
     }
 }
 
