@@ -68,25 +68,30 @@ impl BenchFigures {
     /// Integer tracer without ray coherence, million rays per second.
     #[must_use]
     pub fn int_plain_mrays(&self) -> f64 {
-        self.rays as f64 / self.int_plain_seconds / 1e6
+        self.per_second(self.int_plain_seconds)
     }
 
     /// Integer tracer, million rays per second.
     #[must_use]
     pub fn int_mrays(&self) -> f64 {
-        self.rays as f64 / self.int_seconds / 1e6
+        self.per_second(self.int_seconds)
     }
 
     /// Object-order renderer, million dots (ray results) per second.
     #[must_use]
     pub fn splat_mdots(&self) -> f64 {
-        self.rays as f64 / self.splat_seconds / 1e6
+        self.per_second(self.splat_seconds)
     }
 
     /// Float baseline, million rays per second.
     #[must_use]
     pub fn float_mrays(&self) -> f64 {
-        self.rays as f64 / self.float_seconds / 1e6
+        self.per_second(self.float_seconds)
+    }
+
+    /// Millions of rays (or dots) a second for a frame that took `seconds`.
+    fn per_second(&self, seconds: f64) -> f64 {
+        self.rays as f64 / seconds / 1e6
     }
 
     /// How many times faster the integer tracer is.

@@ -23,7 +23,7 @@ use thiserror::Error;
 
 use crate::camera::CameraBlock;
 use crate::scene::Scene;
-use crate::trace::{Hit, Stats, trace};
+use crate::trace::{Face, Hit, Stats, trace};
 
 /// The ordered dither: dot lit iff level > `BAYER[y & 3][x & 3]`.
 pub const BAYER: [[u8; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
@@ -182,9 +182,14 @@ pub fn kgd_dot_address(i: usize, j: usize) -> (usize, u8) {
 /// The shading level 0..=16 of a hit (module docs).
 #[must_use]
 pub fn shade_level(block: &CameraBlock, hit: &Hit, mirror: u8, tref: i64) -> u8 {
-    let depth = i64::from(hit.t) + tref;
+    face_depth_level(block, hit.face, mirror, i64::from(hit.t) + tref)
+}
+
+/// The shading level of a hit on `face` at `depth = t + tref` (module docs).
+#[must_use]
+pub fn face_depth_level(block: &CameraBlock, face: Face, mirror: u8, depth: i64) -> u8 {
     let dark = ((depth - i64::from(block.depth_base)) >> block.depth_shift).clamp(0, 16) as u8;
-    block.face_levels[hit.face.level_index(mirror)].saturating_sub(dark)
+    block.face_levels[face.level_index(mirror)].saturating_sub(dark)
 }
 
 /// The dot for a shading level at frame position (x, y).

@@ -35,9 +35,9 @@
 //! the scene, and traces ray by ray where there is none.
 
 use crate::camera::{CameraBlock, ScreenGeometry};
-use crate::render::{BAYER, Frame, Render, RenderError, render};
+use crate::render::{Frame, Render, RenderError, dither, face_depth_level, render};
 use crate::scene::{Cell, CellKind, Scene, TreeKind};
-use crate::trace::Stats;
+use crate::trace::{Face, Stats};
 
 /// Widening of a cell's screen box on every side, 16.16 dots (2^-5).
 pub const MARGIN: i64 = 1 << 11;
@@ -195,10 +195,8 @@ impl Splat<'_> {
                 let face = (0..3)
                     .find(|&a| (enter - q[a]) % delta[a] == 0)
                     .unwrap_or(0);
-                let index = 2 * face + usize::from(b.mirror >> face & 1);
-                let dark = ((enter - i64::from(b.depth_base)) >> b.depth_shift).clamp(0, 16) as u8;
-                let level = b.face_levels[index].saturating_sub(dark);
-                self.frame.set(x, y, level > BAYER[y & 3][x & 3]);
+                let level = face_depth_level(b, Face::axis(face), b.mirror, enter);
+                self.frame.set(x, y, dither(level, x, y));
             }
         }
     }

@@ -89,7 +89,8 @@ pub enum Face {
 }
 
 impl Face {
-    fn axis(a: usize) -> Face {
+    /// The face crossed on axis `a` (0 = x, 1 = y, 2 = z).
+    pub(crate) fn axis(a: usize) -> Face {
         match a {
             0 => Face::X,
             1 => Face::Y,
