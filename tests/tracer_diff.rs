@@ -13,24 +13,12 @@
 //! pictures are also compared with each other. Frames are 32x32 to 64x48 dots and levels
 //! 4 to 6, so the whole file takes a few seconds in the dev profile.
 
-use dvk::Machine;
+use dvk_tests::tracer_guest;
 use tracer::camera::{CameraBlock, Projection, View};
 use tracer::{Scene, build};
 
-/// The header words that say where the program expects the camera block and the scene.
-const CAMA: u16 = 0o1012;
-const SCNA: u16 = 0o1014;
-const STAT: usize = 0o1002;
-/// 1 if the guest drew the frame in object order (SPLAT), 0 if ray by ray.
-const MODE: usize = 0o1006;
-/// Set before the start: bit 0 = ray by ray only.
-const OPTS: usize = 0o1010;
 /// Far more cycles than any case here needs.
 const MAX_CYCLES: u64 = 2_000_000_000;
-
-fn word(mem: &[u8], a: usize) -> u16 {
-    u16::from_le_bytes([mem[a], mem[a + 1]])
-}
 
 /// Runs the guest on an encoded scene and a block; the VRAM, STAT and cycles.
 fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
@@ -40,24 +28,7 @@ fn run_guest(scene: &[u8], block: &[u16]) -> (Vec<u8>, u16, u64) {
 
 /// [`run_guest`] with the OPTS word `opts`; also returns the MODE word.
 fn run_guest_mode(scene: &[u8], block: &[u16], opts: u16) -> (Vec<u8>, u16, u64, u16) {
-    let p = dvk_roms::get("tracer").expect("roms/tracer is built into dvk_roms");
-    let cam = usize::from(p.word(CAMA).expect("CAMA"));
-    let at = usize::from(p.word(SCNA).expect("SCNA"));
-    let mut m = Machine::new();
-    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).unwrap();
-    for (k, w) in block.iter().enumerate() {
-        m.board.mem[cam + 2 * k..cam + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
-    }
-    assert!(
-        at + scene.len() <= 0o155200,
-        "scene of {} bytes does not fit",
-        scene.len()
-    );
-    m.board.mem[at..at + scene.len()].copy_from_slice(scene);
-    m.board.mem[OPTS..OPTS + 2].copy_from_slice(&opts.to_le_bytes());
-    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
-    m.cpu
-        .start_user(p.start.expect("tracer has a start address"), 0o340);
+    let mut m = tracer_guest::machine(scene, block, opts);
     m.run_until(MAX_CYCLES);
     let stop = m.take_stop();
     assert!(
@@ -65,8 +36,8 @@ fn run_guest_mode(scene: &[u8], block: &[u16], opts: u16) -> (Vec<u8>, u16, u64,
         "guest did not HALT: {stop:?}; {}",
         m.regs_line()
     );
-    let stat = word(&m.board.mem[..], STAT);
-    let mode = word(&m.board.mem[..], MODE);
+    let stat = tracer_guest::word(&m, tracer_guest::STAT);
+    let mode = tracer_guest::word(&m, tracer_guest::MODE);
     (m.board.kgd.vram.to_vec(), stat, m.cpu.cycles, mode)
 }
 

@@ -5,33 +5,20 @@
 //!
 //! `cargo run --release -p dvk-tests --example tracer_fuzz -- [VIEWS [SEED]]`
 
-use dvk::machine::Machine;
+use dvk_tests::tracer_guest;
 use tracer::build;
 use tracer::camera::{CameraBlock, View};
 
-/// The guest's header words (tracer.mac): STAT, MODE, and where the block and scene go.
-const STAT: usize = 0o1002;
-const MODE: usize = 0o1006;
-const CAMA: u16 = 0o1012;
-const SCNA: u16 = 0o1014;
-
 /// Runs the guest; VRAM, STAT and MODE.
 fn run(scene: &tracer::Scene, block: &CameraBlock) -> (Vec<u8>, u16, u16) {
-    let p = dvk_roms::get("tracer").expect("roms/tracer");
-    let cam = usize::from(p.word(CAMA).expect("CAMA"));
-    let at = usize::from(p.word(SCNA).expect("SCNA"));
-    let mut m = Machine::new();
-    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).expect("image");
-    for (k, w) in block.to_words().iter().enumerate() {
-        m.board.mem[cam + 2 * k..cam + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
-    }
     let bytes = scene.encode().expect("encoding");
-    m.board.mem[at..at + bytes.len()].copy_from_slice(&bytes);
-    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
-    m.cpu.start_user(p.start.expect("start address"), 0o340);
+    let mut m = tracer_guest::machine(&bytes, &block.to_words(), 0);
     m.run_until(8_000_000_000);
-    let word = |a: usize| u16::from_le_bytes([m.board.mem[a], m.board.mem[a + 1]]);
-    (m.board.kgd.vram.to_vec(), word(STAT), word(MODE))
+    (
+        m.board.kgd.vram.to_vec(),
+        tracer_guest::word(&m, tracer_guest::STAT),
+        tracer_guest::word(&m, tracer_guest::MODE),
+    )
 }
 
 fn main() {

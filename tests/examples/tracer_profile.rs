@@ -8,12 +8,9 @@
 
 use std::collections::HashMap;
 
-use dvk::machine::Machine;
+use dvk_tests::tracer_guest;
 use tracer::build;
 use tracer::camera::{CameraBlock, View};
-
-/// The guest's OPTS word (tracer.mac header).
-const OPTS: usize = 0o1010;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -28,19 +25,9 @@ fn main() {
         ..View::new([57, -42, 71], res, res.min(286))
     };
     let block = CameraBlock::orthographic(levels, &view).expect("camera block");
-    let p = dvk_roms::get("tracer").expect("roms/tracer");
-    let cam = usize::from(p.word(0o1012).expect("CAMA"));
-    let at = usize::from(p.word(0o1014).expect("SCNA"));
-    let mut m = Machine::new();
-    dvk::loader::load_image(&mut m.board.mem[..], p.image, p.base).expect("image");
-    for (k, w) in block.to_words().iter().enumerate() {
-        m.board.mem[cam + 2 * k..cam + 2 * k + 2].copy_from_slice(&w.to_le_bytes());
-    }
     let bytes = scene.encode().expect("encoding");
-    m.board.mem[at..at + bytes.len()].copy_from_slice(&bytes);
-    m.board.mem[OPTS..OPTS + 2].copy_from_slice(&u16::from(rays).to_le_bytes());
-    m.cpu.halt_policy = pdp11::HaltPolicy::Stop;
-    m.cpu.start_user(p.start.expect("start address"), 0o340);
+    let mut m = tracer_guest::machine(&bytes, &block.to_words(), u16::from(rays));
+    let p = dvk_roms::get("tracer").expect("roms/tracer");
 
     let mut cycles: HashMap<u16, u64> = HashMap::new();
     let mut entered: HashMap<u16, u64> = HashMap::new();
