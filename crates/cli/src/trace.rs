@@ -241,6 +241,43 @@ enum Method {
     ObjectOrder,
 }
 
+impl Method {
+    /// The method and its node counter, as the reports print them.
+    fn describe(self, stats: &Stats) -> String {
+        match self {
+            Method::Rays => format!("ray by ray, {:.2} nodes/ray", stats.nodes_per_ray()),
+            Method::ObjectOrder => format!(
+                "object order, {} interior nodes walked ({:.2} per ray)",
+                stats.nodes,
+                stats.nodes_per_ray()
+            ),
+        }
+    }
+}
+
+/// How the guest drew its frame (its MODE word), with the reference's counters for that
+/// method; `rays` are the ray-by-ray counters if they are already at hand.
+fn guest_method(
+    m: &Machine,
+    scene: &Scene,
+    block: &CameraBlock,
+    rays: Option<&Stats>,
+) -> Result<(Method, Stats)> {
+    if mem_word(m, GUEST_MODE) == 1 {
+        let walk = tracer::render_splat(scene, block).context("object-order render")?;
+        return Ok((Method::ObjectOrder, walk.stats));
+    }
+    let stats = match rays {
+        Some(s) => *s,
+        None => {
+            tracer::render(scene, block)
+                .context("reference render")?
+                .stats
+        }
+    };
+    Ok((Method::Rays, stats))
+}
+
 fn report(
     what: &str,
     block: &CameraBlock,
@@ -250,16 +287,13 @@ fn report(
     host: f64,
 ) {
     let rays = u64::from(block.width) * u64::from(block.height);
-    let mut line = format!("{what}: {}x{} {} rays, ", block.width, block.height, rays);
-    let _ = match method {
-        Method::Rays => write!(line, "ray by ray, {:.2} nodes/ray", stats.nodes_per_ray()),
-        Method::ObjectOrder => write!(
-            line,
-            "object order, {} interior nodes walked ({:.2} per ray)",
-            stats.nodes,
-            stats.nodes_per_ray()
-        ),
-    };
+    let mut line = format!(
+        "{what}: {}x{} {} rays, {}",
+        block.width,
+        block.height,
+        rays,
+        method.describe(stats)
+    );
     if let Some(c) = cycles {
         let _ = write!(
             line,
@@ -336,26 +370,8 @@ pub fn main(args: TraceArgs) -> Result<i32> {
     if let Some(p) = &args.png {
         write_png(&m, p)?;
     }
-    if mem_word(&m, GUEST_MODE) == 1 {
-        let walk = tracer::render_splat(&scene, &block).context("object-order render")?;
-        report(
-            "guest",
-            &block,
-            &walk.stats,
-            Method::ObjectOrder,
-            Some(cycles),
-            host,
-        );
-    } else {
-        report(
-            "guest",
-            &block,
-            &reference.stats,
-            Method::Rays,
-            Some(cycles),
-            host,
-        );
-    }
+    let (method, stats) = guest_method(&m, &scene, &block, Some(&reference.stats))?;
+    report("guest", &block, &stats, method, Some(cycles), host);
     Ok(0)
 }
 
@@ -381,16 +397,11 @@ pub fn trace_bench() -> Result<String> {
         if m.board.kgd.vram[..] != want[..] {
             bail!("benchmark picture differs from the reference");
         }
-        let (how, stats) = if mem_word(&m, GUEST_MODE) == 1 {
-            let s = tracer::render_splat(&scene, &block)?.stats;
-            ("object order", format!("{} interior nodes walked", s.nodes))
-        } else {
-            let s = tracer::render(&scene, &block)?.stats;
-            ("ray by ray", format!("{:.2} nodes/ray", s.nodes_per_ray()))
-        };
+        let (method, stats) = guest_method(&m, &scene, &block, None)?;
         let _ = writeln!(
             out,
-            "guest (K1801VM2, 8 MHz), {how}: fractal 256^3 octree, 256x256 ortho: {:.1} emulated s ({cycles} cycles, {:.0} cycles/ray, {stats}); article: 10-20 s at about 256 on an MC68020; host {host:.1} s",
+            "guest (K1801VM2, 8 MHz), fractal 256^3 octree, 256x256 ortho, {}: {:.1} emulated s ({cycles} cycles, {:.0} cycles/ray); article: 10-20 s at about 256 on an MC68020; host {host:.1} s",
+            method.describe(&stats),
             cycles as f64 / CPU_HZ as f64,
             cycles as f64 / 65536.0,
         );
