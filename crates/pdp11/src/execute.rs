@@ -39,6 +39,32 @@ fn nz8(v: u8) -> u16 {
     (if v & 0x80 != 0 { psw::N } else { 0 }) | (if v == 0 { psw::Z } else { 0 })
 }
 
+/// `a - b` on words and its N Z V C flags (CMP computes src - dst, SUB dst - src).
+#[inline(always)]
+fn sub16(a: u16, b: u16) -> (u16, u16) {
+    let r = a.wrapping_sub(b);
+    let v = if (a ^ b) & (a ^ r) & 0x8000 != 0 {
+        psw::V
+    } else {
+        0
+    };
+    let c = if a < b { psw::C } else { 0 };
+    (r, nz16(r) | v | c)
+}
+
+/// `a - b` on bytes and its N Z V C flags (CMPB).
+#[inline(always)]
+fn sub8(a: u8, b: u8) -> u16 {
+    let r = a.wrapping_sub(b);
+    let v = if (a ^ b) & (a ^ r) & 0x80 != 0 {
+        psw::V
+    } else {
+        0
+    };
+    let c = if a < b { psw::C } else { 0 };
+    nz8(r) | v | c
+}
+
 impl Cpu {
     #[inline(always)]
     fn rd_w<B: Bus>(&mut self, bus: &mut B, addr: u16) -> R<u16> {
@@ -252,14 +278,7 @@ impl Cpu {
                 let dl = self.loc_w(bus, dm, dr)?;
                 let d = self.get_w(bus, dl)?;
                 if op == Op::Cmp {
-                    let r = s.wrapping_sub(d);
-                    let v = if (s ^ d) & (s ^ r) & 0x8000 != 0 {
-                        psw::V
-                    } else {
-                        0
-                    };
-                    let c = if s < d { psw::C } else { 0 };
-                    self.flags(0, nz16(r) | v | c);
+                    self.flags(0, sub16(s, d).1);
                 } else {
                     self.flags(psw::C, nz16(s & d));
                 }
@@ -288,14 +307,8 @@ impl Cpu {
                         (r, v | c, 0, timing::MOVB)
                     }
                     _ => {
-                        let r = d.wrapping_sub(s);
-                        let v = if (s ^ d) & (d ^ r) & 0x8000 != 0 {
-                            psw::V
-                        } else {
-                            0
-                        };
-                        let c = if d < s { psw::C } else { 0 };
-                        (r, v | c, 0, timing::MOVB)
+                        let (r, f) = sub16(d, s);
+                        (r, f, 0, timing::MOVB)
                     }
                 };
                 self.put_w(bus, dl, r)?;
@@ -320,14 +333,7 @@ impl Cpu {
                 let dl = self.loc_b(bus, dm, dr)?;
                 let d = self.get_b(bus, dl)?;
                 if op == Op::Cmpb {
-                    let r = s.wrapping_sub(d);
-                    let v = if (s ^ d) & (s ^ r) & 0x80 != 0 {
-                        psw::V
-                    } else {
-                        0
-                    };
-                    let c = if s < d { psw::C } else { 0 };
-                    self.flags(0, nz8(r) | v | c);
+                    self.flags(0, sub8(s, d));
                 } else {
                     self.flags(psw::C, nz8(s & d));
                 }
