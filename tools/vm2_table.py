@@ -74,6 +74,58 @@ def load(tsv):
     return t
 
 
+def halt_mode(tsv, get, rti, trap, emit, notes):
+    """The HALT-mode constants, from tools/vm2-halt.tsv (tools/vm2-halt.py, next to tsv)."""
+    import os
+
+    path = os.path.join(os.path.dirname(tsv), "vm2-halt.tsv")
+    h = load(path)
+
+    def hget(name):
+        if name not in h:
+            raise SystemExit(f"vm2_table: {path}: figure {name!r} not measured (run tools/vm2-halt.py measure)")
+        return h[name]
+
+    cp = [hget(f"HALT-mode {n}") for n in ("RCPC", "RCPS", "WCPC", "WCPS")]
+    if len(set(cp)) != 1:
+        notes.append(f"RCPC RCPS WCPC WCPS differ: {cp} (CPC_ACCESS is RCPC's)")
+    if hget("HALT-mode MFUS") != hget("HALT-mode MTUS"):
+        notes.append(f"MTUS {hget('HALT-mode MTUS')}, MFUS {hget('HALT-mode MFUS')} (MFUS_MTUS is MFUS's)")
+    if hget("HALT-mode NOP") != get("NOP"):
+        notes.append(f"NOP in HALT mode: {hget('HALT-mode NOP')}, in USER mode {get('NOP')}")
+    if hget("HALT-mode MOV (R1)+,(R2)+") != get("MOV (R)+,(R)+"):
+        notes.append(f"MOV (R)+,(R)+ in HALT RAM: {hget('HALT-mode MOV (R1)+,(R2)+')}, in USER RAM "
+                     f"{get('MOV (R)+,(R)+')}")
+    emit("")
+    emit("// HALT mode, from tools/vm2-halt.tsv (tools/vm2-halt.py: the model with a testbench that")
+    emit("// answers the HALT space; each figure runs to the first fetch of the next instruction).")
+    scalars = [
+        ("HALT", hget("HALT"), "HALT in USER mode: the instruction and the HALT-mode entry (vector 170: no push, PC "
+         "and PS to CPC/CPS, the start-up register read, the vector's two words)."),
+        ("HALT_LINE", hget("HALT line"), "The HALT line's entry, taken after the instruction already fetched "
+         "(the model ran one NOP after the write that raised it); the core has no HALT input."),
+        ("START", hget("START"), "START: PC and PS from CPC/CPS, back to USER mode."),
+        ("STEP", hget("STEP"), "STEP (START that skips the trace and interrupt check)."),
+        ("FIS_HALT", hget("FIS to HALT mode"), "FIS with start-up register bit 7 clear: the HALT-mode entry "
+         "through vector 010."),
+        ("FIS_TRAP", hget("FIS to trap 10"), "FIS with start-up register bit 7 set: the USER trap 10 (EMT's "
+         f"figure is {trap})."),
+        ("HALT_BUS_ERROR", hget("bus error in HALT mode") - get("TST @#a"), "A data access with no reply in "
+         "HALT mode: the timeout and the HALT vector 004 entry (TST @#100000 less TST @#a; CPC/CPS kept)."),
+        ("HALT_FETCH_ERROR", hget("RTI to a USER PC, fetch bus error") - rti, "An instruction fetch with no "
+         "reply in HALT mode: two timeouts and the HALT vector 174 entry, which saves PC+2 and PS to "
+         "CPC/CPS (the form after an RTI, less RTI)."),
+        ("TRAP_PUSH_ERROR", hget("EMT, double bus error") - trap, "A trap whose push gets no reply: after "
+         "the trap's own figure, two timeouts and the HALT vector 174 entry (EMT with SP at 140000, less EMT)."),
+        ("RSEL", hget("HALT-mode RSEL"), "RSEL: R0 from the start-up register (an addressless read)."),
+        ("CPC_ACCESS", cp[0], "RCPC, RCPS, WCPC, WCPS."),
+        ("MFUS_MTUS", hget("HALT-mode MFUS"), "MFUS and MTUS (a USER-space word through R5)."),
+    ]
+    for name, v, doc in scalars:
+        emit(f"/// {doc}")
+        emit(f"pub const {name}: u8 = {v};")
+
+
 def write(tsv, out):
     t = load(tsv)
     notes = []
@@ -230,6 +282,7 @@ def write(tsv, out):
             notes.append(f"{tab} taken: {get(tab + ' taken')}")
         if get(f"{tab} not-taken") != get("BEQ not-taken"):
             notes.append(f"{tab} not taken: {get(tab + ' not-taken')}")
+    halt_mode(tsv, get, rti, trap, emit, notes)
     emit("")
     emit("// Notes from the measurements (forms that differ from the table's assumptions):")
     for n in notes or ["none"]:

@@ -20,6 +20,8 @@
 //! - Only PS bit 7 masks EVNT and VIRQ; priority bits 5-6 do not.
 //! - A bus error raised before the next successful instruction fetch after another bus
 //!   error, or one raised while pushing a trap frame, is a double bus error: HALT vector 174.
+//!   So is an instruction fetch with no reply in HALT mode, which also saves PC and PS in
+//!   CPC/CPS (the gate-level model, tools/vm2-halt.py; [`Cpu::fetch_fault`]).
 //! - STEP, and an RTT whose popped PS has T, skip the trap and interrupt check before the
 //!   next instruction (UKNCBTL's `m_stepmode`).
 //!
@@ -374,7 +376,7 @@ impl Cpu {
         let word = match bus.read_word(pc & !1, halt, self.cycles) {
             Ok(w) => w,
             Err(_) => {
-                self.fault(bus, Fault::Bus);
+                self.fetch_fault(bus);
                 return;
             }
         };
@@ -450,10 +452,12 @@ impl Cpu {
         // The faulting instruction's own cycles were charged from the decode table (0 for a
         // reserved opcode and JMP/JSR R: the model's trap entry is the whole cost); a
         // bus error adds the chip's reply timeout.
-        if f == Fault::Bus {
-            self.cycles += timing::BUS_TIMEOUT as u64;
-        }
-        self.cycles += timing::TRAP_ENTRY as u64;
+        self.cycles += match f {
+            // The timeout and the HALT vector 004 (or 174) entry, measured in HALT mode.
+            Fault::Bus if self.halt_mode() => timing::HALT_BUS_ERROR,
+            Fault::Bus => timing::BUS_TIMEOUT + timing::TRAP_ENTRY,
+            _ => timing::TRAP_ENTRY,
+        } as u64;
         match f {
             Fault::Bus => {
                 if self.bus_error_at == self.instructions {
@@ -470,6 +474,24 @@ impl Cpu {
             Fault::Illegal => self.user_trap(bus, 0o004),
             Fault::Reserved => self.user_trap(bus, 0o010),
         }
+    }
+
+    /// An instruction fetch with no reply. In USER mode a bus error like any other. In HALT
+    /// mode the model (tools/vm2-halt.py, scenario "HALT, RTI") times out twice and enters
+    /// through HALT vector 174, saving the PC after the failed fetch and the PS in CPC/CPS
+    /// although it is in HALT mode already (a data access with no reply in HALT mode goes
+    /// to vector 004 and keeps CPC/CPS).
+    pub(crate) fn fetch_fault<B: Bus>(&mut self, bus: &mut B) {
+        if !self.halt_mode() {
+            self.fault(bus, Fault::Bus);
+            return;
+        }
+        self.r[7] = self.r[7].wrapping_add(2);
+        self.cycles += timing::HALT_FETCH_ERROR as u64;
+        self.cpc = self.r[7];
+        self.cps = self.ps;
+        self.bus_error_at = self.instructions;
+        self.enter_halt(bus, 0o174);
     }
 
     /// A USER-mode trap through `vector`: push PS and PC, load PC and the PS low byte. From
@@ -502,6 +524,8 @@ impl Cpu {
             Ok(())
         })();
         if result.is_err() {
+            // The double bus error: the model's two timeouts and HALT vector 174 entry.
+            self.cycles += timing::TRAP_PUSH_ERROR as u64;
             self.enter_halt(bus, 0o174);
         }
     }

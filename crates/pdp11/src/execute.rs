@@ -561,11 +561,13 @@ impl Cpu {
             }
             Op::Fis => {
                 // FIS enters HALT mode (vector 010) when SEL bit 7 is clear; with it set,
-                // the reserved-instruction path is charged by `fault`.
+                // the reserved-instruction path is charged by `fault`, and the model takes
+                // longer to get there than a reserved opcode does.
                 if bus.sel() & 0o200 != 0 {
+                    self.charge(timing::FIS_TRAP_EXTRA);
                     return Err(Fault::Reserved);
                 }
-                self.charge(timing::HALT_ENTRY);
+                self.charge(timing::FIS_HALT_ENTRY);
                 self.enter_halt(bus, 0o010);
             }
             // ---- branches ----

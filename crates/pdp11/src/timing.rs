@@ -36,10 +36,25 @@
 //! RESET (the INIT pulse included) and MARK are measured forms. WAIT is charged as a NOP
 //! and its wake-up as the measured interrupt entry: the model's form "WAIT woken by the
 //! console transmitter" (tools/vm2-timing.py, group `wait`) agrees with that within one
-//! clk_f1 cycle. Not measured (the testbench stops at the HALT vector): HALT-mode entry and
-//! the HALT-mode instructions (entry charged as a trap entry, the instructions as a NOP),
-//! and EVNT's entry (charged as the measured device interrupt entry). The T-bit trap entry
-//! comes from the differential runs ([`TRACE_ENTRY`]).
+//! clk_f1 cycle. EVNT's entry is not measured (charged as the measured device interrupt
+//! entry). The T-bit trap entry comes from the differential runs ([`TRACE_ENTRY`]).
+//!
+//! # HALT mode
+//!
+//! The model's own testbench stops at the HALT vector fetch; `tools/vm2-halt.py` runs the
+//! model with a testbench of the project's (tools/vm2_halt_tb.v) that answers the HALT
+//! address space (RAM at 140000-177777, the start-up register 140000 on the addressless
+//! read), and measures, from the fetch of the instruction to the first fetch after it
+//! (clk_f1): HALT in USER mode to HALT mode 33 ([`HALT_ENTRY`]); START 14, STEP 12; FIS to
+//! HALT vector 010 42 ([`FIS_HALT_ENTRY`]), FIS to the USER trap 10 52
+//! ([`FIS_TRAP_EXTRA`]); TST @#100000 in HALT mode to HALT vector 004 94
+//! ([`HALT_BUS_ERROR`]); EMT with a push that gets no reply to HALT vector 174 169
+//! ([`TRAP_PUSH_ERROR`]); RTI to a PC below 160000 (it stays in HALT mode) and the fetch
+//! with no reply to HALT vector 174 179 ([`HALT_FETCH_ERROR`]); RSEL 9, RCPC RCPS WCPC WCPS
+//! 4 each, MFUS and MTUS 10; the HALT line's entry 29 after the instruction it lets finish
+//! (the core has no HALT input). `tests/vm2_halt.rs` replays the scenarios with the model's
+//! output quoted. Not measured: HALT in HALT mode and power-up (charged as
+//! [`HALT_ENTRY`]), 000030 (a NOP's figure).
 
 use crate::decode::Op;
 use crate::timing_vm2 as m;
@@ -101,10 +116,29 @@ pub const fn shift_steps(n: u16) -> u16 {
 /// the INIT pulse; the figure kept before, UKNCBTL's 105 plus "ТО КМ1801ВМ2" p. 134's 968
 /// CLC periods of INIT, was 1074).
 pub const RESET: u16 = m::RESET * CLC_PER_F1;
-/// HALT-mode entry (HALT instruction, FIS, power-up, bus error in HALT mode): not
-/// measurable on the model's testbench (it stops at the HALT vector); charged as a trap
-/// entry.
-pub const HALT_ENTRY: u16 = clc(m::TRAP);
+/// The HALT instruction in USER mode with its HALT-mode entry (tools/vm2-halt.py, the
+/// model with a testbench that answers the HALT space: 33 clk_f1 from the HALT's fetch to
+/// the first fetch in HALT mode; charged as a trap entry before, 43). Also charged for the
+/// entries not measured: HALT in HALT mode and power-up.
+pub const HALT_ENTRY: u16 = clc(m::HALT);
+/// FIS with start-up register bit 7 clear: the instruction and the HALT vector 010 entry
+/// (42 clk_f1 on the model).
+pub const FIS_HALT_ENTRY: u16 = clc(m::FIS_HALT);
+/// FIS with start-up register bit 7 set takes the USER trap 10 as a reserved instruction
+/// does, but 9 clk_f1 later (the model: 52 against EMT's 43); `fault` charges the trap
+/// entry, the executor this extra.
+pub const FIS_TRAP_EXTRA: u16 = clc(m::FIS_TRAP) - clc(m::TRAP);
+/// A data access with no reply in HALT mode: the reply timeout and the HALT vector 004
+/// entry, what the faulting instruction's own figure leaves (the model: TST @#100000 in
+/// HALT mode 94 clk_f1, TST @#a 15).
+pub const HALT_BUS_ERROR: u16 = clc(m::HALT_BUS_ERROR);
+/// An instruction fetch with no reply in HALT mode: the model takes two timeouts and
+/// enters through HALT vector 174, saving PC + 2 and the PS to CPC/CPS.
+pub const HALT_FETCH_ERROR: u16 = clc(m::HALT_FETCH_ERROR);
+/// A trap or interrupt whose push gets no reply (the double bus error): after the trap's
+/// own figure, two timeouts and the HALT vector 174 entry (the model: EMT with SP at 140000,
+/// 169 clk_f1, EMT 43).
+pub const TRAP_PUSH_ERROR: u16 = clc(m::TRAP_PUSH_ERROR);
 
 /// Index into the model tables for an addressing mode: 0-7 the register modes, 8-11 the PC
 /// modes #n, @#a, X(PC) and @X(PC). PC with modes 0, 1, 4, 5 costs what any register does.
@@ -206,10 +240,16 @@ pub fn base_cost(op: Op, w: u16) -> u16 {
         // The executor charges FIS's HALT-mode entry, or `fault` the reserved trap.
         Fis => 0,
         Reset => RESET,
-        // Not measurable on the model (HALT-mode only, or WAIT that needs an interrupt):
-        // the bare instruction, a NOP's cost; MFUS/MTUS move a word like MOV R,(R)+.
-        Wait | Start | Step | Rsel | Rcpc | Rcps | Wcpc | Wcps | Op30 => clc(m::NOP),
-        Mfus | Mtus => clc(m::DOUBLE[0][0][2]),
+        // The HALT-mode instructions, measured in HALT mode (tools/vm2-halt.py); in USER
+        // mode the executor takes their cost back and `fault` charges the reserved trap.
+        Start => clc(m::START),
+        Step => clc(m::STEP),
+        Rsel => clc(m::RSEL),
+        Rcpc | Rcps | Wcpc | Wcps => clc(m::CPC_ACCESS),
+        Mfus | Mtus => clc(m::MFUS_MTUS),
+        // Not measured: 000030 (HALT mode only) and WAIT (its wake-up is the interrupt
+        // entry): a NOP's cost.
+        Wait | Op30 => clc(m::NOP),
         // A reserved instruction costs its trap entry, charged by `fault`.
         Reserved => 0,
     }

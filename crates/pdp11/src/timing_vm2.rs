@@ -281,5 +281,32 @@ pub const EIS_PC_SOURCE: u8 = 4;
 /// Interrupt entry (the console transmitter's, taken after MTPS #0): the form less MTPS #n twice, MOV #n,@#a, CLR @#a and RTI.
 pub const INTERRUPT: u8 = 41;
 
+// HALT mode, from tools/vm2-halt.tsv (tools/vm2-halt.py: the model with a testbench that
+// answers the HALT space; each figure runs to the first fetch of the next instruction).
+/// HALT in USER mode: the instruction and the HALT-mode entry (vector 170: no push, PC and PS to CPC/CPS, the start-up register read, the vector's two words).
+pub const HALT: u8 = 33;
+/// The HALT line's entry, taken after the instruction already fetched (the model ran one NOP after the write that raised it); the core has no HALT input.
+pub const HALT_LINE: u8 = 29;
+/// START: PC and PS from CPC/CPS, back to USER mode.
+pub const START: u8 = 14;
+/// STEP (START that skips the trace and interrupt check).
+pub const STEP: u8 = 12;
+/// FIS with start-up register bit 7 clear: the HALT-mode entry through vector 010.
+pub const FIS_HALT: u8 = 42;
+/// FIS with start-up register bit 7 set: the USER trap 10 (EMT's figure is 43).
+pub const FIS_TRAP: u8 = 52;
+/// A data access with no reply in HALT mode: the timeout and the HALT vector 004 entry (TST @#100000 less TST @#a; CPC/CPS kept).
+pub const HALT_BUS_ERROR: u8 = 79;
+/// An instruction fetch with no reply in HALT mode: two timeouts and the HALT vector 174 entry, which saves PC+2 and PS to CPC/CPS (the form after an RTI, less RTI).
+pub const HALT_FETCH_ERROR: u8 = 153;
+/// A trap whose push gets no reply: after the trap's own figure, two timeouts and the HALT vector 174 entry (EMT with SP at 140000, less EMT).
+pub const TRAP_PUSH_ERROR: u8 = 126;
+/// RSEL: R0 from the start-up register (an addressless read).
+pub const RSEL: u8 = 9;
+/// RCPC, RCPS, WCPC, WCPS.
+pub const CPC_ACCESS: u8 = 4;
+/// MFUS and MTUS (a USER-space word through R5).
+pub const MFUS_MTUS: u8 = 10;
+
 // Notes from the measurements (forms that differ from the table's assumptions):
 // - none

@@ -48,10 +48,9 @@ fn halt_instruction_enters_through_170() {
         assert_eq!(cpu.cpc, 0o2002, "CPC = the PC after HALT");
         assert_eq!(cpu.cps, 0o357 & !psw::T, "CPS = the old PS");
         assert_eq!(cpu.r[6], 0o1000, "nothing is pushed");
-        assert_eq!(
-            c, 86,
-            "HALT-mode entry: not measured on the model, a trap entry (43 clk_f1)"
-        );
+        // The model (tools/vm2-halt.py, scenario "HALT, START"): 33 clk_f1 from the HALT's
+        // fetch to the first fetch in HALT mode.
+        assert_eq!(c, 66, "HALT and its HALT-mode entry: 33 clk_f1");
     }
 }
 
@@ -123,7 +122,8 @@ fn fis_enters_halt_mode_through_010_or_traps_to_10() {
         assert!(cpu.halt_mode(), "{word:06o} with SEL bit 7 = 0");
         assert_eq!(cpu.pc(), 0o151000);
         assert_eq!((cpu.cpc, cpu.cps), (0o2002, 0o4));
-        assert_eq!(c, 86, "HALT-mode entry, charged as a trap entry");
+        // The model (tools/vm2-halt.py, "FIS to HALT mode"): 42 clk_f1.
+        assert_eq!(c, 84, "FIS to HALT vector 010: 42 clk_f1");
 
         let (mut cpu, mut bus) = setup(&[word], 0o4);
         bus.sel = 0o140201;
@@ -132,7 +132,8 @@ fn fis_enters_halt_mode_through_010_or_traps_to_10() {
         assert!(!cpu.halt_mode(), "{word:06o} with SEL bit 7 = 1");
         assert_eq!(cpu.pc(), 0o4000);
         assert_eq!(bus.r(cpu.r[6]), 0o2002);
-        assert_eq!(c, 86, "the model's reserved-instruction trap: 43 clk_f1");
+        // The model (tools/vm2-halt.py, "FIS to trap 10"): 52 clk_f1, 9 over EMT's trap.
+        assert_eq!(c, 104, "FIS to the USER trap 10: 52 clk_f1");
     }
 }
 
@@ -185,14 +186,15 @@ fn copy_registers() {
         let c = step(&mut cpu, &mut bus);
         (cpu, c)
     };
+    // The model: 4 clk_f1 each (tools/vm2-halt.py, "HALT-mode forms"; a NOP's 6 before).
     let (cpu, c) = run(0o000022, 0);
-    assert_eq!((cpu.r[0], c), (0o3000, 12), "RCPC");
+    assert_eq!((cpu.r[0], c), (0o3000, 8), "RCPC");
     let (cpu, c) = run(0o000024, 0);
-    assert_eq!((cpu.r[0], c), (0o17, 12), "RCPS");
+    assert_eq!((cpu.r[0], c), (0o17, 8), "RCPS");
     let (cpu, c) = run(0o000032, 0o4444);
-    assert_eq!((cpu.cpc, c), (0o4444, 12), "WCPC");
+    assert_eq!((cpu.cpc, c), (0o4444, 8), "WCPC");
     let (cpu, c) = run(0o000034, 0o1357);
-    assert_eq!((cpu.cps, c), (0o357, 12), "WCPS keeps nine bits");
+    assert_eq!((cpu.cps, c), (0o357, 8), "WCPS keeps nine bits");
 }
 
 #[test]
@@ -217,8 +219,10 @@ fn bus_error_in_halt_mode_enters_through_004() {
         "CPC/CPS keep the USER state"
     );
     assert_eq!(cpu.r[6], 0o170000, "nothing is pushed");
-    // The model: MOV @#a,R 15 clk_f1, the reply timeout 46, the trap entry 43.
-    assert_eq!(c, 208);
+    // The model (tools/vm2-halt.py, "bus error in HALT mode"): TST @#100000 in HALT mode
+    // 94 clk_f1 to the vector 004 handler's first fetch; MOV @#a,R costs what TST @#a
+    // does (15).
+    assert_eq!(c, 188);
 }
 
 #[test]
