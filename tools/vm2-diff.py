@@ -6,6 +6,9 @@
                                                      (crates/pdp11/tests/data/vm2-diff.txt)
     tools/vm2-diff.py check [--seed S] [--batches N]  the batches on Icarus and on Verilator:
                                                      the two simulators must agree
+    tools/vm2-diff.py analyse [--seed S] [--batches N] [--quiet]  the intervals that differ by
+                                                     2 clk_f1 or more, by the instruction forms
+                                                     (and pairs) the core ran in them
 
 `--sim icarus|verilator|auto` picks the simulator of the model (tools/vm2_model.py: the
 Verilator build of the same RTL runs a 79-sequence batch in about a second, Icarus in
@@ -41,10 +44,12 @@ Measured on this 2-core machine shared with other jobs: Icarus ran a 79-sequence
 10 minutes (4 minutes of CPU), 8 sequences per minute; the Verilator build runs 50 batches
 (3843 sequences) in 144 s with the core's runs, about 1600 sequences per minute (one
 build of the model first: about a minute). Seeds 1000-1049 (3843 sequences): every value
-agrees; of the 39286 intervals inside sequences 37404 agree exactly, 1669 differ by one
-clk_f1 cycle, 213 by 2-5. What is left over (the cargo test's docs): instruction pairs
-the model overlaps, e.g. a byte read-modify-write before RESET (4 clk_f1 less than the
-sum of the two forms), the 16-word reload loop between sequences.
+agrees; of the 39286 intervals inside sequences 37404 agreed exactly, 1669 differed by
+one clk_f1 cycle, 213 by 2-5; with RTS PC at 14 (measured after a register instruction)
+37910, 1249 and 127. `analyse` places those on the forms the core ran in them; what is
+left over is in crates/pdp11/src/timing_vm2.rs's module docs (pairs the model overlaps or
+stretches, e.g. a read-modify-write before RESET, 4 clk_f1 less than the sum of the two
+forms), and the 16-word reload loop between sequences.
 """
 import argparse
 import collections
@@ -364,14 +369,67 @@ def marks(text):
 CORE = None
 
 
-def run_core(path):
+def run_core(path, trace=False):
+    """The core's output for the image (vm2_run); with trace, an `I CYC PC TEXT` line
+    before each instruction too."""
     global CORE
     if CORE is None:
         subprocess.run(["cargo", "build", "-q", "--release", "-p", "pdp11", "--example", "vm2_run"], cwd=ROOT,
                        check=True)
         target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
         CORE = os.path.join(target, "release", "examples", "vm2_run")
-    return subprocess.run([CORE, path], capture_output=True, text=True, check=True).stdout
+    env = dict(os.environ, VM2_TRACE="1") if trace else None
+    return subprocess.run([CORE, path], capture_output=True, text=True, check=True, env=env).stdout
+
+
+def form(text):
+    """An instruction's form from its disassembly: numbers become n, R0-R5 become R."""
+    t = re.sub(r"\b[0-7]{6}\b", "n", text)
+    return re.sub(r"\bR[0-5]\b", "R", t)
+
+
+def analyse(seeds, sim, work, show):
+    """The body intervals that differ from the model by 2 clk_f1 or more, placed on the
+    instructions the core ran in them: per form (and per pair of consecutive forms), the
+    intervals it occurs in that differ against all it occurs in, and the mean signed
+    difference (model - core) of the differing ones."""
+    rows = []
+    every = collections.Counter()
+    for seed in seeds:
+        img, _ = image(seed, None)
+        path = os.path.join(work, f"batch-{seed}-None.bin")
+        if not os.path.exists(path) or open(path, "rb").read() != img:
+            open(path, "wb").write(img)
+        model, _ = model_output(path, img, sim)
+        core = run_core(path, trace=True)
+        trace = [(int(m.group(1)), m.group(2)) for m in re.finditer(r"^I (\d+) [0-7]+ (.*)$", core, re.M)]
+        starts = [c for c, _ in trace]
+        ms, cs = split(marks(model)), split(marks(core))
+        import bisect
+        for i, (m, c) in enumerate(zip(ms, cs)):
+            if [v for v, _ in m] != [v for v, _ in c]:
+                continue
+            for j in range(1, len(m)):
+                dm, dc = m[j][1] - m[j - 1][1], c[j][1] - c[j - 1][1]
+                lo, hi = bisect.bisect_left(starts, c[j - 1][1]), bisect.bisect_left(starts, c[j][1])
+                forms = [form(t) for _, t in trace[lo:hi]]
+                keys = set(forms) | {a + " ; " + b for a, b in zip(forms, forms[1:])}
+                every.update(keys)
+                if abs(dm - dc) >= 2:
+                    rows.append((seed, i, j, dm, dc, forms, keys))
+    print(f"{len(rows)} body intervals differ by 2 clk_f1 or more")
+    bad = collections.Counter()
+    signed = collections.defaultdict(list)
+    for r in rows:
+        for k in r[6]:
+            bad[k] += 1
+            signed[k].append(r[3] - r[4])
+    ranked = sorted(bad, key=lambda k: (-bad[k] / every[k], -bad[k]))
+    print("form or pair: differing intervals / all intervals it occurs in; mean model - core")
+    for k in ranked[:show]:
+        if bad[k] >= 3:
+            print(f"  {bad[k]:4d} / {every[k]:5d}  {sum(signed[k]) / len(signed[k]):+.1f}  {k}")
+    return rows
 
 
 def split(ms):
@@ -429,7 +487,7 @@ def model_output(path, img, sim):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("cmd", choices=["run", "record", "check", "show"])
+    ap.add_argument("cmd", choices=["run", "record", "check", "show", "analyse"])
     ap.add_argument("--seq", type=int, default=0, help="show: the sequence's index in the batch")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--batches", type=int, default=1)
@@ -444,6 +502,12 @@ def main():
     t_model = t_core = 0.0
     t_start = time.time()
     recorded = []
+    if args.cmd == "analyse":
+        rows = analyse(range(args.seed, args.seed + args.batches), sim, work, 60)
+        if not args.quiet:
+            for seed, i, j, dm, dc, forms, _ in rows:
+                print(f"seed {seed} sequence {i} line {j}: model {dm}, core {dc}: " + " / ".join(forms))
+        return
     for b in range(args.batches):
         seed = args.seed + b
         img, n = image(seed, args.count)

@@ -246,6 +246,19 @@ def groups():
                           setup=[(6, STACK)]))
     ctl.append(fixed_form("CLR -(SP); MOV PC,-(SP); ADD #6,(SP); RTT", push + [0o000006],
                           setup=[(6, STACK)]))
+    # RTS, RTI, RTT after a register instruction: the forms above follow ADD #6,(SP), a
+    # read-modify-write, and the model charges a return 1 clk_f1 more after one (the
+    # differential runs: JSR PC; ADD R,R; RTS PC came out 1 over per call).
+    ctl.append(fixed_form("MOV PC,-(SP); ADD #10,(SP); ADD R1,R2", [0o010746, 0o062716, 0o10, 0o060102],
+                          setup=[(6, STACK)]))
+    ctl.append(fixed_form("MOV PC,-(SP); ADD #10,(SP); ADD R1,R2; RTS PC",
+                          [0o010746, 0o062716, 0o10, 0o060102, 0o000207], setup=[(6, STACK)]))
+    push2 = [0o005046, 0o010746, 0o062716, 0o10, 0o060102]  # CLR -(SP); MOV PC,-(SP); ADD #10,(SP); ADD R1,R2
+    ctl.append(fixed_form("CLR -(SP); MOV PC,-(SP); ADD #10,(SP); ADD R1,R2", push2, setup=[(6, STACK)]))
+    ctl.append(fixed_form("CLR -(SP); MOV PC,-(SP); ADD #10,(SP); ADD R1,R2; RTI", push2 + [0o000002],
+                          setup=[(6, STACK)]))
+    ctl.append(fixed_form("CLR -(SP); MOV PC,-(SP); ADD #10,(SP); ADD R1,R2; RTT", push2 + [0o000006],
+                          setup=[(6, STACK)]))
     # Traps: the handler (VEC_HANDLER) is RTI; SP restored by it.
     for name, w in [("EMT", 0o104000), ("TRAP", 0o104400), ("IOT", 0o000004), ("BPT", 0o000003),
                     ("reserved 000007", 0o000007), ("JMP R0", 0o000100)]:
@@ -306,6 +319,30 @@ def groups():
         modes = range(12) if name in ("CLR", "TST", "INC", "MTPS", "MFPS") else pick
         sample += [single_form(name, op, di) for di in modes]
     g["sample"] = sample
+    # Neighbours that cost other than the sum of their forms (timing_vm2.rs's module docs,
+    # from the differential runs); not checked against the core (write_forms skips them).
+    B, S = AREA_B, STACK
+    pairs = [("INC (R2); RESET", [0o005212, 0o000005], [(2, B), (6, S)]),
+             ("INCB (R2); RESET", [0o105212, 0o000005], [(2, B), (6, S)]),
+             ("MOV R1,(R2); RESET", [0o010112, 0o000005], [(2, B), (6, S)]),
+             ("TST (R2); RESET", [0o005712, 0o000005], [(2, B), (6, S)]),
+             ("NOP; RESET", [0o000240, 0o000005], [(6, S)]),
+             ("INC R1; RESET", [0o005201, 0o000005], [(6, S)]),
+             ("BR .+2; RESET", [0o000400, 0o000005], [(6, S)]),
+             ("MOV R1,-(SP); MOV (SP)+,R1", [0o010146, 0o012601], [(6, S)]),
+             ("MOV (SP)+,R1; MOV R1,-(SP)", [0o012601, 0o010146], [(6, S)]),
+             ("MOV R1,(R2); MOV (R2),R1", [0o010112, 0o011201], [(2, B)]),
+             ("MOV R1,(R2); INC R1", [0o010112, 0o005201], [(2, B)]),
+             ("MOV R1,(R2); TST (R2)", [0o010112, 0o005712], [(2, B)]),
+             ("MOV R1,(R2); NOP", [0o010112, 0o000240], [(2, B)]),
+             ("MOV R1,(R2); BR .+2", [0o010112, 0o000400], [(2, B)]),
+             ("MOV R1,-(SP); ADD R1,R2", [0o010146, 0o060102], [(6, S)]),
+             ("CLR (R2); ADD R1,R2", [0o005012, 0o060102], [(2, B)]),
+             ("INC (R2); ADD R1,R2", [0o005212, 0o060102], [(2, B)]),
+             ("INC (R2); TST (R2)", [0o005212, 0o005712], [(2, B)])]
+    g["pairs"] = [fixed_form("pair: " + n, w, setup=st) for n, w, st in pairs]
+    g["pairs"].append(fixed_form("pair: JSR PC,@#a; ADD R1,R2; RTS PC; BR .+4",
+                                 lambda a: [0o004737, a.pc + 6, 0o000402, 0o060102, 0o000207], setup=[(6, S)]))
     return g
 
 
@@ -345,7 +382,7 @@ def write_forms(tsv):
         if not line.strip() or line.startswith("#"):
             continue
         name, f1 = line.split("\t")[:2]
-        if name not in byname:
+        if name not in byname or name.startswith("pair: "):
             continue
         _, end, words = build_program([byname[name]], words=True)
         out.append(f"form {name}\t{f1}\t" + " ".join(f"{w:o}" for w in words))

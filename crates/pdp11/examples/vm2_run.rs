@@ -52,7 +52,25 @@ fn main() {
     let f1 = |c: u64| c / timing::CLC_PER_F1 as u64;
     let mut shown = 0;
     let mut steps = 0u64;
+    // VM2_TRACE set: an `I CYC PC TEXT` line before each step (tools/vm2-diff.py analyse
+    // places the intervals that differ from the model on the instructions they ran).
+    let trace = std::env::var_os("VM2_TRACE").is_some();
     while cpu.stop.is_none() && !bus.finished && steps < 50_000_000 {
+        if trace {
+            let pc = cpu.pc();
+            let words: Vec<u16> = (0..3u16)
+                .map(|i| {
+                    let a = pc.wrapping_add(2 * i) as usize;
+                    if a + 1 < bus.ram.len() {
+                        u16::from_le_bytes([bus.ram[a], bus.ram[a + 1]])
+                    } else {
+                        0
+                    }
+                })
+                .collect();
+            let d = pdp11::disasm::disassemble(&words, pc);
+            println!("I {} {pc:06o} {}", f1(cpu.cycles), d.text);
+        }
         model_bus::step(&mut cpu, &mut bus);
         steps += 1;
         for w in &bus.log[shown..] {

@@ -91,9 +91,10 @@ fn mark_direct() {
     assert_eq!(cpu.pc(), 0o2100);
     assert_eq!(cpu.r[5], 0o4444);
     assert_eq!(cpu.r[6], 0o2010);
-    // The model: 17 clk_f1 (the MARK forms of tools/vm2-timing.py less their prologue,
-    // JSR PC,@#a and RTS).
-    assert_eq!(c, 34);
+    // The model: 18 clk_f1 (the MARK forms of tools/vm2-timing.py less their prologue,
+    // JSR PC,@#a and the table's RTS, 14; 17 with the RTS figure measured after a
+    // read-modify-write, 15, used before).
+    assert_eq!(c, 36);
 }
 
 #[test]
@@ -118,7 +119,7 @@ fn mark_calling_sequence() {
     }
     assert_eq!(cpu.pc(), 0o772, "RTS R5 jumps to the MARK on the stack");
     let c = step(&mut cpu, &mut bus);
-    assert_eq!(c, 34, "MARK cycles (the model: 17 clk_f1)");
+    assert_eq!(c, 36, "MARK cycles (the table: 18 clk_f1, see mark_direct)");
     assert_eq!(cpu.pc(), 0o2020);
     assert_eq!(cpu.r[5], 0o123456);
     assert_eq!(cpu.r[6], 0o1000, "the stack is back where it started");
@@ -164,7 +165,10 @@ fn jsr_and_rts() {
         cpu.r[6] = 0o776;
         bus.w(0o776, 0o3000);
     });
-    assert_eq!((cpu.pc(), cpu.r[6], c), (0o3000, 0o1000, 30), "RTS PC");
+    // The model: RTS PC after a register instruction 14 clk_f1 (tools/vm2-timing.tsv,
+    // "MOV PC,-(SP); ADD #10,(SP); ADD R1,R2; RTS PC" 48 less the form without RTS 34; 15
+    // after ADD #6,(SP), the figure used before).
+    assert_eq!((cpu.pc(), cpu.r[6], c), (0o3000, 0o1000, 28), "RTS PC");
 
     let (cpu, _, _) = one(&[0o000205], 0, |cpu, bus| {
         cpu.r[5] = 0o3000;

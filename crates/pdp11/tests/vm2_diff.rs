@@ -15,8 +15,9 @@
 //! inside the sequences most intervals agree exactly and the rest by 1-5 clk_f1 (not yet
 //! traced to their forms).
 //! Recorded: batches 1-4 of the tool's generator, 306 sequences (every value agrees; of
-//! the 3064 intervals inside sequences 2912 agree exactly, 141 differ by 1 clk_f1, 11 by
-//! 2-5).
+//! the 3064 intervals inside sequences 2944 agree exactly, 112 differ by 1 clk_f1, 8 by
+//! 2-4; with RTS PC at 15 clk_f1, before it was measured after a register instruction,
+//! 2912, 141 and 11). What is left is in `timing_vm2`'s module docs.
 
 mod common;
 
