@@ -148,6 +148,12 @@ def scenarios():
                  [((0o174,), MARK + CPC_CPS + [0o000010])],
                  figures=[("EMT, double bus error", 1, 1, 0, "EMT with SP at 140000 (no USER "
                            "memory): the push gets no reply, HALT vector 174")]),
+        # A trap instruction in HALT mode: the model pushes CPC and CPS (not the HALT-mode PC
+        # and PS) and takes the USER trap; the handler (MARK; RTI at 700) returns to CPC.
+        *[Scenario(f"{n} in HALT mode", back, [((0o170,), MARK + [w])],
+                   figures=[(f"{n} in HALT mode", 2, 1, 0, f"{n} in HALT mode to the USER handler's first "
+                             "fetch (the handler's mark less a mark)")])
+          for n, w in (("EMT", 0o104000), ("IOT", 0o000004), ("BPT", 0o000003))],
         Scenario("HALT-mode forms", SP_USER + [0o000000] + MARK + END, [((0o170,), hform_code())]),
     ]
     return {s.name: s for s in out}

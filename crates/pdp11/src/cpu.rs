@@ -12,7 +12,9 @@
 //!   above (HALT RAM) and so reloads the HALT bit, back into the HALT-mode code. This is
 //!   what the 1801VM2 gate-level model does (../shared/vm2-model; the run is quoted in
 //!   tests/guest/haltmode.mac); ROM 279 relies on it while its FIS emulator runs with the
-//!   user's priority.
+//!   user's priority. The trap instructions (EMT, TRAP, IOT, BPT) in HALT mode differ: the
+//!   model pushes CPC and CPS, so the USER handler's RTI goes back to USER mode where
+//!   HALT mode was entered (tools/vm2-halt.py, tests/vm2_halt.rs).
 //! - Service order at an instruction boundary: bus error, illegal JMP/JSR mode, reserved
 //!   instruction (these are taken at once, inside the failing instruction), then the T bit,
 //!   then the EVNT line, then device interrupts (VIRQ). Trap instructions (BPT, IOT, EMT,

@@ -622,6 +622,16 @@ impl Cpu {
                     Op::Iot => 0o20,
                     _ => 0o14,
                 };
+                if self.halt_mode() {
+                    // In HALT mode the frame is CPC/CPS, the USER state HALT mode was
+                    // entered from, not the HALT-mode PC and PS: the gate-level model
+                    // pushes them and its handler's RTI returns to USER mode at CPC
+                    // (tools/vm2-halt.py, scenarios "EMT/IOT/BPT in HALT mode"; TRAP did
+                    // the same in a run not recorded). An interrupt taken in HALT mode
+                    // pushes the HALT-mode PC and PS (the module docs of `cpu`).
+                    self.r[7] = self.cpc;
+                    self.ps = self.cps;
+                }
                 self.user_trap(bus, vector);
             }
             Op::Halt => {

@@ -51,8 +51,9 @@
 //! ([`HALT_BUS_ERROR`]); EMT with a push that gets no reply to HALT vector 174 169
 //! ([`TRAP_PUSH_ERROR`]); RTI to a PC below 160000 (it stays in HALT mode) and the fetch
 //! with no reply to HALT vector 174 179 ([`HALT_FETCH_ERROR`]); RSEL 9, RCPC RCPS WCPC WCPS
-//! 4 each, MFUS and MTUS 10; the HALT line's entry 29 after the instruction it lets finish
-//! (the core has no HALT input). `tests/vm2_halt.rs` replays the scenarios with the model's
+//! 4 each, MFUS and MTUS 10; EMT, IOT and BPT in HALT mode to their USER handler 43, a
+//! USER trap's figure; the HALT line's entry 29 after the instruction it lets finish (the
+//! core has no HALT input). `tests/vm2_halt.rs` replays the scenarios with the model's
 //! output quoted. Not measured: HALT in HALT mode and power-up (charged as
 //! [`HALT_ENTRY`]), 000030 (a NOP's figure).
 
