@@ -647,3 +647,76 @@ fn the_my_controller_sees_the_layers_disk() {
         "the controller's block (051515 ... 076543) is in the file"
     );
 }
+
+/// A program that writes to the console's transmitter itself (polling XCSR bit 7, as
+/// Vilnius BASIC does) shows its text after the keyboard monitor's output (rt11.md 1.8:
+/// the echo goes out as the key is received, in order): typed ahead in one go, key by key
+/// 50 ms apart (a person at the keyboard), and from an indirect file, whose line the
+/// monitor shows in full just before it runs the program. The monitor's transmitter
+/// interrupt is taken as READY rises, so the program's test of READY sees it only once
+/// the monitor has nothing left to send. When that interrupt came late (at the board's
+/// next device event), the program's own test of XCSR raised it, between the test and
+/// the program's write: the monitor's next character went into the holding register and
+/// the program's write replaced it (the 065's holding register, dvk::uart), and the CR
+/// of the echo was lost or not depending on where the key fell against the clock.
+#[test]
+fn a_program_writing_to_the_transmitter_itself_comes_after_the_echo() {
+    let dk = folder("polled");
+    put_program(
+        &dk,
+        "POLL.SAV",
+        "\t.ASECT\n\t. = 1000\nSTART:\tMOV\t#MSG,R1\n1$:\tMOVB\t(R1)+,R0\n\tBEQ\t3$\n\
+         2$:\tTSTB\t@#177564\n\tBPL\t2$\n\tMOVB\tR0,@#177566\n\tBR\t1$\n\
+         3$:\tTSTB\t@#177564\n\tBPL\t3$\n\tEMT\t350\n\
+         MSG:\t.ASCII\t/POLLED/\n\t.BYTE\t15,12,0\n\t.EVEN\n\t.END\tSTART\n",
+    );
+    std::fs::write(dk.join("CMD.COM"), b"R POLL\r\n").unwrap();
+    for (line, gap, shown) in [
+        ("R POLL\r", 0, "\r\n.R POLL\r\nPOLLED\r\n."),
+        ("R POLL\r", 400_000, "\r\n.R POLL\r\nPOLLED\r\n."),
+        ("@CMD\r", 0, "\r\n.@CMD\r\n.R POLL\r\nPOLLED\r\n."),
+    ] {
+        let mut s = Session::with_volumes(&[("DK", &dk)]);
+        s.expect("\r\n.", 5);
+        for k in line.chars() {
+            s.send(&k.to_string());
+            s.m.run_for(gap);
+        }
+        s.expect("POLLED", 5);
+        s.expect("\r\n.", 5);
+        assert!(s.seen.ends_with(shown), "{line:?}, gap {gap}: {:?}", s.seen);
+        s.finish();
+    }
+}
+
+/// The keyboard monitor's echo leaves at once (rt11.md 1.8: echoed when received): the
+/// transmitter's interrupt, which the layer enables from the host side when it queues
+/// output, reaches the CPU at once, not at the board's next device event (up to a 20 ms
+/// clock period later). From the key's arrival in the receiver to its echo's frame off
+/// the line is one character time (11 bits at 9600 baud, 1.15 ms) and a little.
+#[test]
+fn the_echo_leaves_as_the_key_is_received() {
+    let mut s = Session::boot(rafos::Config::default());
+    s.expect("\r\n.", 5);
+    for _ in 0..5 {
+        s.m.run_for(80_000);
+        let out = s.m.pump_console();
+        assert!(out.is_empty(), "{out:?}");
+        // Each key lands at another point of the clock's period.
+        s.m.run_for(13_579);
+        s.send("A");
+        // From the moment the receiver has the key.
+        while s.m.board.uart.pending_input() > 0 {
+            s.m.run_for(10);
+        }
+        let mut t = 0;
+        let mut out = Vec::new();
+        while out.is_empty() && t < 400_000 {
+            s.m.run_for(100);
+            t += 100;
+            out = s.m.pump_console();
+        }
+        assert_eq!(out, b"A");
+        assert!(t <= 12_000, "the echo came {t} cycles after the key");
+    }
+}

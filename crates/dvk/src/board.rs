@@ -271,6 +271,17 @@ impl Board {
         }
     }
 
+    /// Copies every device's interrupt lines into [`Board::irq`]: after the host changed
+    /// device registers directly (the monitor layer's services write the UART's and the
+    /// controllers' registers as the guest's own code would), so that a request they
+    /// raise reaches the CPU before its next instruction, as a bus write's would, and not
+    /// at the next device event.
+    pub fn refresh_lines(&mut self) {
+        for slot in Slot::ALL {
+            self.sync(slot);
+        }
+    }
+
     /// Copies a device's interrupt lines into [`Board::irq`].
     fn sync(&mut self, slot: Slot) {
         if let Some(d) = self.device(slot) {

@@ -196,20 +196,29 @@ impl Machine {
     pub fn attach_service(&mut self, service: Box<dyn Service>) {
         self.board.service.attached = true;
         self.service = Some(service);
+        // Its boot may have set device registers already (the banner's transmitter
+        // interrupt).
+        self.board.refresh_lines();
+        self.cpu.notify();
     }
 
-    /// Hands a pending service request to the attached layer.
+    /// Hands a pending service request to the attached layer. The layer reaches the
+    /// devices' registers directly, not through the bus, so the board's interrupt lines
+    /// are refreshed after it: the transmitter interrupt it enables to send an echo is
+    /// taken at once, as after the guest's own write to XCSR.
     fn serve(&mut self) {
         if let Some(code) = self.board.service.pending.take()
             && let Some(s) = self.service.as_mut()
         {
             s.call(code, &mut self.cpu, &mut self.board);
+            self.board.refresh_lines();
             self.cpu.notify();
         }
         if self.cpu.halt_mode()
             && let Some(s) = self.service.as_mut()
         {
             s.halted(&mut self.cpu, &mut self.board);
+            self.board.refresh_lines();
             self.cpu.notify();
         }
     }
@@ -285,5 +294,54 @@ impl Machine {
             if c.halt_mode() { "HALT" } else { "USER" },
             c.cycles
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A layer whose one request enables the console transmitter's interrupt from the
+    /// host side, as the monitor layer does when it queues an echo.
+    #[derive(Debug, Clone)]
+    struct EnableTx;
+
+    impl Service for EnableTx {
+        fn boot(&mut self, _cpu: &mut Cpu, _board: &mut Board) -> Result<(), String> {
+            Ok(())
+        }
+        fn call(&mut self, _code: u16, cpu: &mut Cpu, board: &mut Board) {
+            board.uart.write(0o177564, 0o100, cpu.cycles);
+        }
+        fn clone_box(&self) -> Box<dyn Service> {
+            Box::new(self.clone())
+        }
+        fn as_any(&mut self) -> &mut dyn std::any::Any {
+            self
+        }
+    }
+
+    /// The transmitter is idle (READY), so the request is raised as IE goes on; the CPU
+    /// takes it before the instruction after the service request, as after its own write
+    /// to XCSR, not at the board's next device event.
+    #[test]
+    fn a_request_a_service_raises_is_taken_at_once() {
+        let mut m = Machine::new();
+        m.attach_service(Box::new(EnableTx));
+        // 1000: MOV #1,@#177700; INC R0; BR .-2. The vector 64 handler at 2000: BR .
+        m.poke_words(
+            Space::User,
+            0o1000,
+            &[0o012737, 1, 0o177700, 0o005200, 0o000776],
+        )
+        .unwrap();
+        m.poke_words(Space::User, 0o64, &[0o2000, 0o340]).unwrap();
+        m.poke_words(Space::User, 0o2000, &[0o000777]).unwrap();
+        m.start_user(0o1000, 0, Some(0o1000));
+        for _ in 0..4 {
+            m.step();
+        }
+        assert_eq!(m.cpu.r[7], 0o2000, "{}", m.regs_line());
+        assert_eq!(m.cpu.r[0], 0, "no instruction ran before the interrupt");
     }
 }
