@@ -720,3 +720,33 @@ fn the_echo_leaves_as_the_key_is_received() {
         assert!(t <= 12_000, "the echo came {t} cycles after the key");
     }
 }
+
+/// One ^C ends a program that waits in a request (rt11.md 1.8, crate docs), also when it
+/// comes as the program's waiting request is issued again: the monitor's WAIT ends at
+/// every interrupt (here the clock's), and a key received just then interrupts the
+/// guest at the EMT entry, before the request has answered that it waits. A window
+/// runs the machine in 20 ms frames, the clock's period, and hands it the keys between
+/// frames, so its keys can meet that instant again and again.
+#[test]
+fn one_ctrl_c_ends_a_waiting_program_when_it_comes_at_the_emt_entry() {
+    let dk = folder("ctrlc-entry");
+    // .TTYIN for ever.
+    put_program(
+        &dk,
+        "IN.SAV",
+        "\t.ASECT\n\t. = 1000\nSTART:\tEMT\t340\n\tBR\tSTART\n\t.END\tSTART\n",
+    );
+    let mut s = Session::with_volumes(&[("DK", &dk)]);
+    s.at("\r\n.", "R IN");
+    s.expect("R IN\r\n", 5);
+    s.m.run_for(400_000);
+    assert_eq!(s.m.cpu.r[7], rafos::layout::EMTWT + 2, "waiting");
+    // On to the instant the wait is over and the request is about to be issued again.
+    while s.m.cpu.r[7] != rafos::layout::EMTENT {
+        s.m.step();
+    }
+    s.send("\x03");
+    s.expect("^C\r\n.", 5);
+    assert!(s.m.service.as_ref().unwrap().exit_code().is_none());
+    s.finish();
+}

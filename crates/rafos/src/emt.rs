@@ -71,6 +71,10 @@ impl Rafos {
                     self.abort(cpu, b, &format!("?MON-F-{msg} {pc:06o}"));
                 }
             }
+            // A ^C that came while the program was not yet at the monitor's WAIT (in its
+            // own code, or at the EMT entry as a waiting request is issued again) counts
+            // as one typed while it waits.
+            Done::Wait if self.term.last_ctrl_c && self.scca == 0 => self.ctrl_c_exit(cpu, b),
             Done::Wait => cpu.r[7] = EMTWT,
             Done::Moved => {}
         }

@@ -132,13 +132,21 @@ impl Rafos {
         let waiting = at == EMTWT || at == EMTWT + 2;
 
         if self.term.last_ctrl_c || waiting {
-            self.term.flush_input();
-            self.term.print_force("\r\n");
-            self.kmon_lines.clear();
-            self.program_exit(cpu, b, 1);
+            self.ctrl_c_exit(cpu, b);
         } else {
+            // Not (yet) waiting: the request it issues next ends it if that one waits
+            // ([`Rafos::finish_request`]).
             self.term.last_ctrl_c = true;
         }
+    }
+
+    /// The program ended by ^C: typed-ahead input dropped, a new line, the keyboard
+    /// monitor.
+    pub(crate) fn ctrl_c_exit(&mut self, cpu: &mut Cpu, b: &mut Board) {
+        self.term.flush_input();
+        self.term.print_force("\r\n");
+        self.kmon_lines.clear();
+        self.program_exit(cpu, b, 1);
     }
 
     /// One keyboard-monitor command line.

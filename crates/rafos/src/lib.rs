@@ -50,6 +50,13 @@
 //! - `.CDFN` moves the channel table into the program's area (`.GTJB` word 3 points
 //!   there, the table is kept there as well as at RMON+4); asking for no more channels
 //!   than there are is error 0. `.SRESET` goes back to 16 channels at RMON+4.
+//! - ^C: one ends a program waiting in a request (at the monitor's WAIT, for the
+//!   terminal, the clock or output room), two in a row end it anywhere (rt11.md 1.8).
+//!   One ^C that comes while the program is not at the WAIT ends it at its next request
+//!   that waits, unless another key comes first or it returns to the monitor: so the
+//!   instant a waiting request is issued again after an interrupt (the guest at the EMT
+//!   entry, not yet told to wait) is no hole. RT-11 keeps the ^C in the input ring for
+//!   the next read; which requests end the program on it here is this layer's choice.
 //! - ^O ends at the next ^O, `.RCTRLO`, a program's start and any return to the
 //!   keyboard monitor (`.EXIT`, ^C^C, a fatal error). ^S holds all output, echo included,
 //!   until ^Q; a program writing meanwhile waits once 64 characters are queued.
@@ -652,8 +659,10 @@ impl Rafos {
         self.passed_line = None;
         self.exit_after_line = false;
         self.twait_until = None;
-        // A return to the monitor ends ^O (as a program's start and `.RCTRLO` do).
+        // A return to the monitor ends ^O (as a program's start and `.RCTRLO` do), and
+        // a single ^C's claim on the program's next wait.
         self.term.ctrl_o = false;
+        self.term.last_ctrl_c = false;
         cpu.r[6] = KMON_SP;
         cpu.r[7] = KMON;
         cpu.set_ps(0);
