@@ -5,8 +5,10 @@
 #   echo: the echo program (tools/echo.mac) without a ROM; the pictures must be equal.
 #   my, mx: a volume made by `dvk disk init --boot` with a file put there by `dvk disk put`,
 #     booted by the built-in monitor's `B MY0` / `B MX0` to the monitor layer's `.` prompt,
-#     then TYPE, RENAME and DIR; the screen text and the picture must equal the headless
-#     run's, and after the window is killed the image file must hold the rename (the
+#     then TYPE, RENAME and DIR, each once the prompt is back (in the headless run too, a
+#     debugger script of send/expect: a key typed ahead is echoed as it is received, so
+#     where it shows depends on its timing); the screen text and the picture must equal
+#     the headless run's, and after the window is killed the image file must hold the rename (the
 #     layer writes the directory when it changes) and equal the headless run's image.
 #   debug: the echo program again, its stdin a FIFO and its stdout a file: F8 opens the
 #     debugger's dvk> prompt there; a breakpoint on the echo's MOVB R0,@#177566 is hit by a
@@ -15,12 +17,20 @@
 #     dvk-001.snap, which `dvk run --headless --restore` must accept and run on from.
 #   rafos: `--rafos` with SY: a copy of ../shared/disks/rt11-utils.dsk and DK: a host
 #     folder holding T.MAC: R PIP copies SY:STARTS.COM to DK:, R MACRO assembles T.MAC into
-#     T.OBJ and T.LST; ^C between them (R DBAS is left out: its screen differed from the
-#     headless run's in 2 of 5 runs, around its first output after the command's echo). The same
-#     keys, each line once the program has prompted, go to a headless run first (a
-#     debugger script of send/expect); the window must come to the same screen text and
-#     picture, and its folder must hold the same COPY.COM and T.OBJ. Skipped, with the
-#     reason, when the disk is absent (DVK_SHARED names the shared folder).
+#     T.OBJ and T.LST, ^C after each; R DBAS (Vilnius BASIC) prints PRINT 2+2 and SYSTEM
+#     goes back to the layer's prompt. The same keys, each line once the program has
+#     prompted, go to a headless run first (a debugger script of send/expect); the window
+#     must come to the same screen text and picture, and its folder must hold the same
+#     COPY.COM and T.OBJ. DBAS writes to the console's transmitter itself and its prompt
+#     is ESC sequences the KSM does not know (they show as text), so the window waits for
+#     its screen to be settled after its Ok and its answer, not for a prompt row. (Its
+#     screen once differed from the headless run's around its first output: the layer's
+#     transmitter interrupt reached the CPU only at the next device event, so the echo's
+#     CR and DBAS's first character met in the UART's holding register depending on when
+#     Return was typed; fixed in dvk::machine, tests/rafos.rs checks it.) DBAS also turns
+#     the KGD's text off (CR 040000), so from then on the picture is blank in both runs
+#     and the screen text is what tells them apart. Skipped, with the reason, when the
+#     disk is absent (DVK_SHARED names the shared folder).
 # Also reports the window's CPU use at real speed and the time each scenario took.
 # Needs xvfb-run and xdotool (apt-get install xvfb xdotool). Usage: tools/window-smoke.sh [DVK]
 set -euo pipefail
@@ -62,6 +72,15 @@ expect "*"
 send "T,T=T\r"
 expect "\r\n*" 400000000
 send "\003"
+expect "\r\n."
+send "R DBAS\r"
+expect "Ok" 400000000
+; BASIC's input line is set up after the Ok (ESC % ! 3 ends it).
+expect "\e%!3"
+send "PRINT 2+2\r"
+expect " 4 "
+expect "\e%!3"
+send "SYSTEM\r"
 expect "\r\n."
 KEYS
   # The script ends at the layer's prompt; the run idles on to its cycle limit (exit 2).
@@ -124,6 +143,25 @@ wait_for() {
     sleep 0.3
   done
 }
+# Takes screenshots until the screen text contains TEXT and is the same in two shots in a
+# row (the program has stopped writing), for at most SECONDS: for a program whose prompt
+# is no row of text (DBAS).
+wait_settled() {
+  local text=$1 secs=$2 prev=
+  local until=$(( $(date +%s) + secs ))
+  while :; do
+    shot
+    if grep -qF -- "$text" "$shot.txt" && [ -n "$prev" ] && cmp -s "$prev" "$shot.txt"; then
+      return 0
+    fi
+    prev=$shot.txt
+    if [ "$(date +%s)" -ge "$until" ]; then
+      echo "window-smoke: $PWD: after ${secs} s no settled screen with \"$text\":"
+      cat "$shot.txt"; cat window.err; kill $pid; exit 1
+    fi
+    sleep 0.3
+  done
+}
 # Takes screenshots until the screen text equals FILE's, for at most SECONDS.
 wait_same() {
   local file=$1 secs=$2
@@ -163,15 +201,17 @@ for d in my mx; do
   xdotool type --delay 80 "B${d^^}0"; key Return
   wait_for "free words" "." 20
   booted=$(elapsed "$t")
-  for line in "TYPE HELLO.TXT" "RENAME HELLO.TXT WORLD.TXT" "DIR"; do
-    xdotool type --delay 80 "$line"; key Return
-  done
+  xdotool type --delay 80 "TYPE HELLO.TXT"; key Return
+  wait_for "Hello from the volume" "." 10
+  xdotool type --delay 80 "RENAME HELLO.TXT WORLD.TXT"; key Return
+  wait_for "RENAME HELLO.TXT WORLD.TXT" "." 10
+  xdotool type --delay 80 "DIR"; key Return
   wait_for "Free blocks" "." 10
   stop
   echo "window-smoke: $d: booted to the layer's prompt in $booted s, whole scenario $(elapsed "$t") s"
   cd ..
 done
-# The layer with real programs: PIP, MACRO, each line once the program prompts.
+# The layer with real programs: PIP, MACRO, BASIC, each line once the program prompts.
 if [ -d rafos ]; then
   cd rafos
   t=$(date +%s.%N)
@@ -188,9 +228,15 @@ if [ -d rafos ]; then
   xdotool type --delay 80 "T,T=T"; key Return
   wait_for "T,T=T" "*" 30
   key ctrl+c
+  wait_for "^C" "." 10
+  xdotool type --delay 80 "R DBAS"; key Return
+  wait_settled "Ok" 30
+  xdotool type --delay 80 "PRINT 2+2"; key Return
+  wait_settled " 4" 20
+  xdotool type --delay 80 "SYSTEM"; key Return
   wait_same headless.txt 20
   stop
-  echo "window-smoke: rafos: PIP, MACRO in $(elapsed "$t") s"
+  echo "window-smoke: rafos: PIP, MACRO, BASIC in $(elapsed "$t") s"
   cd ..
 fi
 # The debugger from the window: F8, then console commands through the FIFO on stdin.
@@ -269,10 +315,26 @@ for d in my mx; do
   D=${d^^}
   last=$(ls $d/dvk-*.txt | sort | tail -1)
   last=${last%.txt}
-  "$dvk" run --headless --disk ${d}0=$d/headless.dsk \
-    --type "B${D}0\\rTYPE HELLO.TXT\\rRENAME HELLO.TXT WORLD.TXT\\rDIR\\r" \
-    --until $'Free blocks\r\n.' --max-cycles 400000000 --screen-text \
-    --screenshot $d/headless.png > $d/headless.out
+  # The same keys as the window's, each line at the prompt the window waits for: a key
+  # typed ahead is echoed when it is received, so where it shows depends on when it came.
+  cat > $d/keys.dvk <<KEYS
+expect "@"
+send "B${D}0\\r"
+expect "free words"
+expect "\\r\\n."
+send "TYPE HELLO.TXT\\r"
+expect "Hello from the volume\\r\\n."
+send "RENAME HELLO.TXT WORLD.TXT\\r"
+expect "\\r\\n."
+send "DIR\\r"
+expect "Free blocks\\r\\n."
+KEYS
+  # The script ends at the layer's prompt; the run idles on to its cycle limit (exit 2).
+  "$dvk" run --headless --disk ${d}0=$d/headless.dsk --script $d/keys.dvk \
+    --max-cycles 400000000 --screen-text --screenshot $d/headless.png \
+    > $d/headless.out 2> $d/headless.err || true
+  grep -q '^dvk: cycle limit reached' $d/headless.err \
+    || { echo "window-smoke: $d: the headless run failed:"; cat $d/headless.err; exit 1; }
   # --screen-text prints the 24 rows last, after the console output.
   tail -24 $d/headless.out > $d/headless.txt
   if cmp -s "$last.txt" $d/headless.txt; then
@@ -305,7 +367,7 @@ done
 if [ -d rafos ]; then
   last=$(ls rafos/dvk-*.txt | sort | tail -1)
   last=${last%.txt}
-  echo "window-smoke: rafos: R PIP, R MACRO: window screen text equals the headless one: passed"
+  echo "window-smoke: rafos: R PIP, R MACRO, R DBAS: window screen text equals the headless one: passed"
   if cmp -s "$last.png" rafos/headless.png; then
     echo "window-smoke: rafos: window picture equals the headless picture: passed"
   else
