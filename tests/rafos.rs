@@ -595,20 +595,35 @@ fn ctrl_s_holds_output_and_ctrl_q_resumes_it() {
 /// controller does not take stays the layer's, with a host message.
 #[test]
 fn the_my_controller_sees_the_layers_disk() {
-    let dir = folder("mydrive");
-    let img = dir.join("MY0.DSK");
-    blank_image(&img, 1600);
-    let small = dir.join("MY1.DSK");
+    controller_sees_the_layers_disk("MY", 1600, "mylayer.mac");
+}
+
+/// The same for MX0 and the MX controller, which moves whole tracks (tests/guest/
+/// mxlayer.mac reads a block's two sectors from track reads and writes each by writing
+/// its track back), on the 80 x 2 disk.
+#[test]
+fn the_mx_controller_sees_the_layers_disk() {
+    controller_sees_the_layers_disk("MX", 880, "mxlayer.mac");
+}
+
+/// Runs tests/guest/`prog` (layerdsk.mac's checks through controller `ctl`, "MX" or
+/// "MY") once with a `blocks`-block image as `ctl`0 and a 400-block one, which neither
+/// controller takes, as `ctl`1.
+fn controller_sees_the_layers_disk(ctl: &str, blocks: u32, prog: &str) {
+    let dir = folder(&format!("{ctl}drive"));
+    let img = dir.join(format!("{ctl}0.DSK"));
+    blank_image(&img, blocks);
+    let small = dir.join(format!("{ctl}1.DSK"));
     blank_image(&small, 400);
-    let prog = guest_program(&dir, "mylayer.mac");
+    let prog = guest_program(&dir, prog);
     let mut s = Session::boot(rafos::Config {
         volumes: vec![
             (
-                "MY0".into(),
+                format!("{ctl}0"),
                 rafos::volume::Volume::open_image(&img, false).unwrap(),
             ),
             (
-                "MY1".into(),
+                format!("{ctl}1"),
                 rafos::volume::Volume::open_image(&small, false).unwrap(),
             ),
         ],
@@ -617,8 +632,12 @@ fn the_my_controller_sees_the_layers_disk() {
     });
     s.expect("SEE1\r\n", 10);
     s.expect("SEE2\r\n", 10);
-    let my = s.m.board.my.as_ref().expect("the MY controller");
-    assert!(my.drives[0].is_some() && my.drives[1].is_none());
+    let drives = match ctl {
+        "MX" => s.m.board.mx.as_ref().map(|c| &c.drives),
+        _ => s.m.board.my.as_ref().map(|c| &c.drives),
+    };
+    let drives = drives.expect("the controller");
+    assert!(drives[0].is_some() && drives[1].is_none());
     let msgs =
         s.m.service
             .as_mut()
@@ -629,9 +648,8 @@ fn the_my_controller_sees_the_layers_disk() {
             .host_messages
             .clone();
     assert!(
-        msgs.iter()
-            .any(|m| m.starts_with("MY1: ")
-                && m.ends_with("only the monitor layer reads and writes it")),
+        msgs.iter().any(|m| m.starts_with(&format!("{ctl}1: "))
+            && m.ends_with("only the monitor layer reads and writes it")),
         "{msgs:?}"
     );
     s.finish();

@@ -1574,21 +1574,31 @@ fn rafos_bad_programs_and_volumes_get_one_line_errors() {
 
 #[test]
 fn rafos_my_drive_sees_the_layers_image() {
-    // tests/guest/mylayer.mac: a file written through the layer read back through the MY
-    // controller, a block written through the controller read back through the layer.
-    let img = tmp("shared-my0.dsk");
+    rafos_drive_sees_the_layers_image("my");
+}
+
+#[test]
+fn rafos_mx_drive_sees_the_layers_image() {
+    rafos_drive_sees_the_layers_image("mx");
+}
+
+/// tests/guest/mylayer.mac or mxlayer.mac on `--disk CTL0=` a fresh image of the
+/// controller's two-sided size: a file written through the layer read back through the
+/// controller, a block written through the controller read back through the layer.
+fn rafos_drive_sees_the_layers_image(ctl: &str) {
+    let img = tmp(&format!("shared-{ctl}0.dsk"));
     let out = dvk(&[
         "disk",
         "init",
         "--force",
         "--size",
-        "my",
+        ctl,
         img.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-    let src =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/guest/mylayer.mac");
-    let p = tmp("mylayer.sav");
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../tests/guest/{ctl}layer.mac"));
+    let p = tmp(&format!("{ctl}layer.sav"));
     let out = dvk(&[
         "asm",
         src.to_str().unwrap(),
@@ -1598,7 +1608,7 @@ fn rafos_my_drive_sees_the_layers_image() {
         "sav",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-    let spec = format!("MY0={}", img.display());
+    let spec = format!("{}0={}", ctl.to_ascii_uppercase(), img.display());
     let out = dvk(&[
         "run",
         "--rafos",
