@@ -968,6 +968,13 @@ impl dvk::service::Service for Rafos {
             ));
         }
         self.enter_kmon(cpu, b);
+        if self.cfg_one_shot.is_none() {
+            // The first prompt goes out with the banner: a key typed during the boot,
+            // waiting in the receiver, interrupts as soon as the CPU runs, and is echoed
+            // after the prompt, as one typed at it.
+            self.prompt_pending = false;
+            self.term.prompt(".");
+        }
         cpu.cycles = cpu.cycles.max(1);
         self.kick(cpu, b);
         Ok(())
