@@ -128,8 +128,9 @@ struct Taps {
 }
 
 impl Taps {
-    /// The presses of one frame: those the window reports (`pressed`, with the frame's
-    /// Shift and Ctrl), then the taps it missed, with the modifiers of their moment.
+    /// The presses of one frame: those the window reports (`pressed`, with the Shift and
+    /// Ctrl they went down with when the callback saw that, else the frame's), then the
+    /// taps it missed, with the modifiers of their moment.
     fn frame(
         &mut self,
         pressed: &[Key],
@@ -149,9 +150,19 @@ impl Taps {
                 self.pending.push(*d);
             }
         }
+        // A key the window reports for the first time takes the modifiers the callback
+        // saw it go down with: by this frame Ctrl or Shift may be up already (a chord
+        // sent by a tool, a slow frame), and ^C would arrive as a plain C. Repeats take
+        // the frame's.
         let mut out: Vec<Press> = pressed
             .iter()
-            .map(|&key| Press { key, shift, ctrl })
+            .map(|&key| {
+                self.pending
+                    .iter()
+                    .find(|p| p.key == key)
+                    .copied()
+                    .unwrap_or(Press { key, shift, ctrl })
+            })
             .collect();
         self.pending.retain(|p| {
             if pressed.contains(&p.key) {
@@ -560,6 +571,28 @@ mod tests {
         );
         // Frame 4: released: nothing more.
         assert_eq!(taps.frame(&[], false, false, &[], |_| false), []);
+    }
+
+    /// Ctrl+C sent by a tool on a slow frame: C is still down when the frame reads the
+    /// key state, and by the next frame, where the window reports it, Ctrl is up. The
+    /// press keeps the Ctrl of its moment, as the callback saw it (it was a ^C).
+    #[test]
+    fn a_key_reported_late_keeps_the_modifiers_it_went_down_with() {
+        let mut taps = Taps::default();
+        let c_down = |k| k == Key::C;
+        assert_eq!(
+            taps.frame(&[], false, true, &[press(Key::C, true)], c_down),
+            []
+        );
+        assert_eq!(
+            taps.frame(&[Key::C], false, false, &[], c_down),
+            [press(Key::C, true)]
+        );
+        // Held on: the window's auto-repeats come with the frame's modifiers.
+        assert_eq!(
+            taps.frame(&[Key::C], false, false, &[], c_down),
+            [press(Key::C, false)]
+        );
     }
 
     #[test]
