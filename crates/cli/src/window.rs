@@ -75,6 +75,9 @@ pub struct WindowOpts {
 struct Inputs {
     chars: Vec<char>,
     downs: Vec<Press>,
+    /// The characters and the key downs in the order they came, for putting a frame's
+    /// presses and characters back in that order ([`in_order`]).
+    log: Vec<Logged>,
     /// Left Shift, right Shift, left Ctrl, right Ctrl.
     held: [bool; 4],
 }
@@ -94,7 +97,9 @@ impl InputCallback for TextInput {
         if let Some(c) = char::from_u32(uni_char)
             && !c.is_control()
         {
-            self.0.borrow_mut().chars.push(c);
+            let mut i = self.0.borrow_mut();
+            i.chars.push(c);
+            i.log.push(Logged::Char(c));
         }
     }
 
@@ -108,10 +113,59 @@ impl InputCallback for TextInput {
             _ if down => {
                 let (shift, ctrl) = (i.held[0] || i.held[1], i.held[2] || i.held[3]);
                 i.downs.push(Press { key, shift, ctrl });
+                i.log.push(Logged::Down(key));
             }
             _ => {}
         }
     }
+}
+
+/// One event of the input callback, in [`Inputs::log`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Logged {
+    Char(char),
+    Down(Key),
+}
+
+/// What a frame hands the terminal: a key press or a character of the text input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Input {
+    Press(Press),
+    Char(char),
+}
+
+/// A frame's presses ([`Taps::frame`]) and text characters in the order they came: a
+/// press whose key went down in this frame's `log` goes where that down is, among the
+/// characters; the others (keys down since an earlier frame, the window's auto-repeats)
+/// go first. On a slow frame (a busy host) the last letter of a line and its Return can
+/// come in one frame, and Return must not overtake the letter.
+fn in_order(presses: Vec<Press>, log: &[Logged]) -> Vec<Input> {
+    let mut claimed = vec![false; presses.len()];
+    let slots: Vec<Option<usize>> = log
+        .iter()
+        .map(|l| match l {
+            Logged::Down(k) => {
+                let i = (0..presses.len()).find(|&i| !claimed[i] && presses[i].key == *k);
+                if let Some(i) = i {
+                    claimed[i] = true;
+                }
+                i
+            }
+            Logged::Char(_) => None,
+        })
+        .collect();
+    let mut out: Vec<Input> = (0..presses.len())
+        .filter(|&i| !claimed[i])
+        .map(|i| Input::Press(presses[i]))
+        .collect();
+    for (l, slot) in log.iter().zip(slots) {
+        match (l, slot) {
+            (Logged::Char(c), _) => out.push(Input::Char(*c)),
+            (Logged::Down(_), Some(i)) => out.push(Input::Press(presses[i])),
+            (Logged::Down(_), None) => {}
+        }
+    }
+    out
 }
 
 /// Key presses the window's key state may miss. The state is read once a frame, and a
@@ -303,14 +357,23 @@ pub fn run(mut m: Machine, opts: WindowOpts, debug: &crate::debug::DebugOpts) ->
         let shift = window.is_key_down(Key::LeftShift) || window.is_key_down(Key::RightShift);
         let ctrl = window.is_key_down(Key::LeftCtrl) || window.is_key_down(Key::RightCtrl);
         let downs = std::mem::take(&mut inputs.borrow_mut().downs);
+        let log = std::mem::take(&mut inputs.borrow_mut().log);
+        inputs.borrow_mut().chars.clear();
         let pressed = window.get_keys_pressed(KeyRepeat::Yes);
         let presses = taps.frame(&pressed, shift, ctrl, &downs, |k| window.is_key_down(k));
-        for Press {
-            key: k,
-            shift,
-            ctrl,
-        } in presses
-        {
+        let frame_ctrl = ctrl;
+        for input in in_order(presses, &log) {
+            let (k, shift, ctrl) = match input {
+                Input::Press(p) => (p.key, p.shift, p.ctrl),
+                Input::Char(c) => {
+                    // Text typed with Ctrl held is the Ctrl key's (a press).
+                    if !frame_ctrl {
+                        let bytes = m.terminal.press(KsmKey::Char(c), false, false);
+                        m.type_keys(&bytes);
+                    }
+                    continue;
+                }
+            };
             match k {
                 Key::F9 => paused = !paused,
                 Key::F8 if !at_prompt => {
@@ -358,13 +421,6 @@ pub fn run(mut m: Machine, opts: WindowOpts, debug: &crate::debug::DebugOpts) ->
                         m.type_keys(&bytes);
                     }
                 }
-            }
-        }
-        let chars = std::mem::take(&mut inputs.borrow_mut().chars);
-        if !ctrl {
-            for c in chars {
-                let bytes = m.terminal.press(KsmKey::Char(c), false, false);
-                m.type_keys(&bytes);
             }
         }
         if at_prompt {
@@ -592,6 +648,30 @@ mod tests {
         assert_eq!(
             taps.frame(&[Key::C], false, false, &[], c_down),
             [press(Key::C, false)]
+        );
+    }
+
+    /// The last letter of a line and its Return in one frame: Return (a press) comes
+    /// after the letter (a character), as they were typed; a key held since an earlier
+    /// frame comes first.
+    #[test]
+    fn a_frames_presses_and_characters_keep_their_order() {
+        let held = press(Key::Up, false);
+        let enter = press(Key::Enter, false);
+        let log = [
+            Logged::Char('I'),
+            Logged::Down(Key::P),
+            Logged::Char('P'),
+            Logged::Down(Key::Enter),
+        ];
+        assert_eq!(
+            in_order(vec![held, enter], &log),
+            [
+                Input::Press(held),
+                Input::Char('I'),
+                Input::Char('P'),
+                Input::Press(enter)
+            ]
         );
     }
 
