@@ -595,20 +595,35 @@ fn ctrl_s_holds_output_and_ctrl_q_resumes_it() {
 /// controller does not take stays the layer's, with a host message.
 #[test]
 fn the_my_controller_sees_the_layers_disk() {
-    let dir = folder("mydrive");
-    let img = dir.join("MY0.DSK");
-    blank_image(&img, 1600);
-    let small = dir.join("MY1.DSK");
+    controller_sees_the_layers_disk("MY", 1600, "mylayer.mac");
+}
+
+/// The same for MX0 and the MX controller, which moves whole tracks (tests/guest/
+/// mxlayer.mac reads a block's two sectors from track reads and writes each by writing
+/// its track back), on the 80 x 2 disk.
+#[test]
+fn the_mx_controller_sees_the_layers_disk() {
+    controller_sees_the_layers_disk("MX", 880, "mxlayer.mac");
+}
+
+/// Runs tests/guest/`prog` (layerdsk.mac's checks through controller `ctl`, "MX" or
+/// "MY") once with a `blocks`-block image as `ctl`0 and a 400-block one, which neither
+/// controller takes, as `ctl`1.
+fn controller_sees_the_layers_disk(ctl: &str, blocks: u32, prog: &str) {
+    let dir = folder(&format!("{ctl}drive"));
+    let img = dir.join(format!("{ctl}0.DSK"));
+    blank_image(&img, blocks);
+    let small = dir.join(format!("{ctl}1.DSK"));
     blank_image(&small, 400);
-    let prog = guest_program(&dir, "mylayer.mac");
+    let prog = guest_program(&dir, prog);
     let mut s = Session::boot(rafos::Config {
         volumes: vec![
             (
-                "MY0".into(),
+                format!("{ctl}0"),
                 rafos::volume::Volume::open_image(&img, false).unwrap(),
             ),
             (
-                "MY1".into(),
+                format!("{ctl}1"),
                 rafos::volume::Volume::open_image(&small, false).unwrap(),
             ),
         ],
@@ -617,8 +632,12 @@ fn the_my_controller_sees_the_layers_disk() {
     });
     s.expect("SEE1\r\n", 10);
     s.expect("SEE2\r\n", 10);
-    let my = s.m.board.my.as_ref().expect("the MY controller");
-    assert!(my.drives[0].is_some() && my.drives[1].is_none());
+    let drives = match ctl {
+        "MX" => s.m.board.mx.as_ref().map(|c| &c.drives),
+        _ => s.m.board.my.as_ref().map(|c| &c.drives),
+    };
+    let drives = drives.expect("the controller");
+    assert!(drives[0].is_some() && drives[1].is_none());
     let msgs =
         s.m.service
             .as_mut()
@@ -629,9 +648,8 @@ fn the_my_controller_sees_the_layers_disk() {
             .host_messages
             .clone();
     assert!(
-        msgs.iter()
-            .any(|m| m.starts_with("MY1: ")
-                && m.ends_with("only the monitor layer reads and writes it")),
+        msgs.iter().any(|m| m.starts_with(&format!("{ctl}1: "))
+            && m.ends_with("only the monitor layer reads and writes it")),
         "{msgs:?}"
     );
     s.finish();
@@ -646,4 +664,107 @@ fn the_my_controller_sees_the_layers_disk() {
         [0o115, 0o123, 0o143, 0o175],
         "the controller's block (051515 ... 076543) is in the file"
     );
+}
+
+/// A program that writes to the console's transmitter itself (polling XCSR bit 7, as
+/// Vilnius BASIC does) shows its text after the keyboard monitor's output (rt11.md 1.8:
+/// the echo goes out as the key is received, in order): typed ahead in one go, key by key
+/// 50 ms apart (a person at the keyboard), and from an indirect file, whose line the
+/// monitor shows in full just before it runs the program. The monitor's transmitter
+/// interrupt is taken as READY rises, so the program's test of READY sees it only once
+/// the monitor has nothing left to send. When that interrupt came late (at the board's
+/// next device event), the program's own test of XCSR raised it, between the test and
+/// the program's write: the monitor's next character went into the holding register and
+/// the program's write replaced it (the 065's holding register, dvk::uart), and the CR
+/// of the echo was lost or not depending on where the key fell against the clock.
+#[test]
+fn a_program_writing_to_the_transmitter_itself_comes_after_the_echo() {
+    let dk = folder("polled");
+    put_program(
+        &dk,
+        "POLL.SAV",
+        "\t.ASECT\n\t. = 1000\nSTART:\tMOV\t#MSG,R1\n1$:\tMOVB\t(R1)+,R0\n\tBEQ\t3$\n\
+         2$:\tTSTB\t@#177564\n\tBPL\t2$\n\tMOVB\tR0,@#177566\n\tBR\t1$\n\
+         3$:\tTSTB\t@#177564\n\tBPL\t3$\n\tEMT\t350\n\
+         MSG:\t.ASCII\t/POLLED/\n\t.BYTE\t15,12,0\n\t.EVEN\n\t.END\tSTART\n",
+    );
+    std::fs::write(dk.join("CMD.COM"), b"R POLL\r\n").unwrap();
+    for (line, gap, shown) in [
+        ("R POLL\r", 0, "\r\n.R POLL\r\nPOLLED\r\n."),
+        ("R POLL\r", 400_000, "\r\n.R POLL\r\nPOLLED\r\n."),
+        ("@CMD\r", 0, "\r\n.@CMD\r\n.R POLL\r\nPOLLED\r\n."),
+    ] {
+        let mut s = Session::with_volumes(&[("DK", &dk)]);
+        s.expect("\r\n.", 5);
+        for k in line.chars() {
+            s.send(&k.to_string());
+            s.m.run_for(gap);
+        }
+        s.expect("POLLED", 5);
+        s.expect("\r\n.", 5);
+        assert!(s.seen.ends_with(shown), "{line:?}, gap {gap}: {:?}", s.seen);
+        s.finish();
+    }
+}
+
+/// The keyboard monitor's echo leaves at once (rt11.md 1.8: echoed when received): the
+/// transmitter's interrupt, which the layer enables from the host side when it queues
+/// output, reaches the CPU at once, not at the board's next device event (up to a 20 ms
+/// clock period later). From the key's arrival in the receiver to its echo's frame off
+/// the line is one character time (11 bits at 9600 baud, 1.15 ms) and a little.
+#[test]
+fn the_echo_leaves_as_the_key_is_received() {
+    let mut s = Session::boot(rafos::Config::default());
+    s.expect("\r\n.", 5);
+    for _ in 0..5 {
+        s.m.run_for(80_000);
+        let out = s.m.pump_console();
+        assert!(out.is_empty(), "{out:?}");
+        // Each key lands at another point of the clock's period.
+        s.m.run_for(13_579);
+        s.send("A");
+        // From the moment the receiver has the key.
+        while s.m.board.uart.pending_input() > 0 {
+            s.m.run_for(10);
+        }
+        let mut t = 0;
+        let mut out = Vec::new();
+        while out.is_empty() && t < 400_000 {
+            s.m.run_for(100);
+            t += 100;
+            out = s.m.pump_console();
+        }
+        assert_eq!(out, b"A");
+        assert!(t <= 12_000, "the echo came {t} cycles after the key");
+    }
+}
+
+/// One ^C ends a program that waits in a request (rt11.md 1.8, crate docs), also when it
+/// comes as the program's waiting request is issued again: the monitor's WAIT ends at
+/// every interrupt (here the clock's), and a key received just then interrupts the
+/// guest at the EMT entry, before the request has answered that it waits. A window
+/// runs the machine in 20 ms frames, the clock's period, and hands it the keys between
+/// frames, so its keys can meet that instant again and again.
+#[test]
+fn one_ctrl_c_ends_a_waiting_program_when_it_comes_at_the_emt_entry() {
+    let dk = folder("ctrlc-entry");
+    // .TTYIN for ever.
+    put_program(
+        &dk,
+        "IN.SAV",
+        "\t.ASECT\n\t. = 1000\nSTART:\tEMT\t340\n\tBR\tSTART\n\t.END\tSTART\n",
+    );
+    let mut s = Session::with_volumes(&[("DK", &dk)]);
+    s.at("\r\n.", "R IN");
+    s.expect("R IN\r\n", 5);
+    s.m.run_for(400_000);
+    assert_eq!(s.m.cpu.r[7], rafos::layout::EMTWT + 2, "waiting");
+    // On to the instant the wait is over and the request is about to be issued again.
+    while s.m.cpu.r[7] != rafos::layout::EMTENT {
+        s.m.step();
+    }
+    s.send("\x03");
+    s.expect("^C\r\n.", 5);
+    assert!(s.m.service.as_ref().unwrap().exit_code().is_none());
+    s.finish();
 }
