@@ -6,7 +6,8 @@
 //! (e) loop (a) for a tenth of the instructions under the debugger with one breakpoint
 //! set where the loop never goes, so the machine goes one instruction at a time with
 //! every check (what `break` costs a running guest).
-//! Cycle counting is always on: it is part of every instruction.
+//! Cycle counting is always on: it is part of every instruction. `--only LETTERS` runs a
+//! subset (e.g. `--only c` for 791401 alone, for profiling).
 //!
 //! `--compare PATH` runs (a) and (b) on SIMH's `pdp11` too (Debian's `simh` package), with
 //! the same program, registers and loop counts, right after ours, and prints both and the
@@ -36,6 +37,22 @@ pub struct BenchArgs {
     /// the ratios.
     #[arg(long, value_name = "PATH")]
     compare: Option<PathBuf>,
+    /// The workloads to run, by letter (e.g. `--only ab`, `--only c`); all by default.
+    #[arg(long, value_name = "LETTERS", value_parser = parse_only)]
+    only: Option<String>,
+}
+
+/// `--only`: one or more of the workload letters a-e.
+fn parse_only(s: &str) -> Result<String, String> {
+    if s.is_empty() {
+        return Err("give one or more of the workload letters a b c d e".into());
+    }
+    match s.chars().find(|c| !"abcde".contains(*c)) {
+        Some(c) => Err(format!(
+            "'{c}' is not a workload (the workloads are a b c d e)"
+        )),
+        None => Ok(s.to_string()),
+    }
 }
 
 struct Figures {
@@ -254,7 +271,11 @@ pub fn main(args: BenchArgs) -> Result<()> {
     if cfg!(debug_assertions) {
         say("dvk bench: a debug build: figures are low (cargo run --release -- bench)")?;
     }
-    for w in [&REG_LOOP, &MEM_LOOP] {
+    let wanted = |c: char| args.only.as_ref().is_none_or(|o| o.contains(c));
+    for (c, w) in [('a', &REG_LOOP), ('b', &MEM_LOOP)] {
+        if !wanted(c) {
+            continue;
+        }
         let f = loop_bench(w, args.instructions);
         report(w.name, &f)?;
         if let Some(simh) = &args.compare {
@@ -267,6 +288,7 @@ pub fn main(args: BenchArgs) -> Result<()> {
         p.exists().then_some(p)
     });
     match rom {
+        _ if !wanted('c') => {}
         Some(path) => {
             let cfg = dvk::run::RunConfig {
                 loads: vec![dvk::run::Load::Image(path, 0)],
@@ -299,8 +321,13 @@ pub fn main(args: BenchArgs) -> Result<()> {
             say("(c) 791401: skipped, ../shared/testroms/791401.bin not found (--testrom FILE)")?
         }
     }
-    say("(d) guest graphics kernel LINE (roms/gk), emulated cycles at 8 MHz:")?;
-    say(crate::demo::gk_bench()?.trim_end())?;
+    if wanted('d') {
+        say("(d) guest graphics kernel LINE (roms/gk), emulated cycles at 8 MHz:")?;
+        say(crate::demo::gk_bench()?.trim_end())?;
+    }
+    if !wanted('e') {
+        return Ok(());
+    }
     let f = loop_bench_with(&REG_LOOP, args.instructions / 10, |m| {
         let mut dbg = dvk_debug::Debugger::new(dvk_debug::Symbols::new());
         let cmd = dvk_debug::parse("break 4000")
