@@ -40,33 +40,21 @@ pub(crate) fn nz8(v: u8) -> u16 {
 }
 
 /// `a - b` on words and its N Z V C flags (CMP computes src - dst, SUB dst - src).
+/// V and C are the host's signed and unsigned overflow of the same subtraction (V: the
+/// operands' signs differ and the result's sign is the subtrahend's; C: the borrow).
 #[inline(always)]
 pub(crate) fn sub16(a: u16, b: u16) -> (u16, u16) {
-    let r = a.wrapping_sub(b);
-    let v = if (a ^ b) & (a ^ r) & 0x8000 != 0 {
-        psw::V
-    } else {
-        0
-    };
-    let c = if a < b { psw::C } else { 0 };
-    (r, nz16(r) | v | c)
+    let (r, c) = a.overflowing_sub(b);
+    let v = (a as i16).overflowing_sub(b as i16).1;
+    (r, nz16(r) | (v as u16) << 1 | c as u16)
 }
 
-/// `d + s` on words and its V C flags.
+/// `d + s` on words and its V C flags (the host's signed overflow and carry of the sum).
 #[inline(always)]
 pub(crate) fn add16(d: u16, s: u16) -> (u16, u16) {
-    let r = d.wrapping_add(s);
-    let v = if !(s ^ d) & (s ^ r) & 0x8000 != 0 {
-        psw::V
-    } else {
-        0
-    };
-    let c = if (r as u32) < (d as u32 + s as u32) {
-        psw::C
-    } else {
-        0
-    };
-    (r, v | c)
+    let (r, c) = d.overflowing_add(s);
+    let v = (d as i16).overflowing_add(s as i16).1;
+    (r, (v as u16) << 1 | c as u16)
 }
 
 /// The word instructions that combine source and destination, by index: 1 CMP, 2 BIT,

@@ -17,7 +17,7 @@
 //! the same [`Cpu::fault`]. An access to the I/O page ends the batch after its instruction
 //! (the general path's `flag_io`), so that the CPU re-reads its interrupt lines.
 
-use crate::cpu::{Bus, Cpu, Fault, psw};
+use crate::cpu::{Bus, BusError, Cpu, Fault, psw};
 use crate::decode::{Entry, Op};
 use crate::execute::{
     add16, branch_taken, nz8, nz16, single_byte, single_word, sub8, sub16, word_op, word_op_index,
@@ -207,6 +207,9 @@ struct Fast<'a, B: Bus> {
     pc: u16,
     ps: u16,
     cycles: u64,
+    /// The batch's cycle limit; 0 once an access touched the I/O page, so that the loop's
+    /// one deadline check also ends the batch after that instruction.
+    limit: u64,
     /// The instruction touched the I/O page: the CPU must look at its interrupt lines.
     io: bool,
 }
@@ -226,39 +229,60 @@ impl<B: Bus> Fast<'_, B> {
         }
     }
 
+    /// An access to the I/O page: the batch ends after this instruction (`limit`), and the
+    /// CPU re-reads its interrupt lines (`io`).
     #[inline(always)]
-    fn flag_io(&mut self, a: u16) {
-        if a >= IO_PAGE {
-            self.io = true;
+    fn flag_io(&mut self) {
+        self.io = true;
+        self.limit = 0;
+    }
+
+    // Each access is the same bus call whatever the address; the branch on the I/O page
+    // sends the I/O case to a cold copy of the call, so that the RAM case is the straight
+    // path and the flags are set on a branch rather than on every access.
+
+    #[inline(always)]
+    fn rd_w(&mut self, a: u16) -> R<u16> {
+        self.cycles += B::WAIT_STATES;
+        if a < IO_PAGE {
+            Ok(self.bus.read_word(a & !1, false, self.cycles)?)
+        } else {
+            self.flag_io();
+            Ok(io_read_word(self.bus, a & !1, self.cycles)?)
         }
     }
 
     #[inline(always)]
-    fn rd_w(&mut self, a: u16) -> R<u16> {
-        self.flag_io(a);
-        self.cycles += B::WAIT_STATES;
-        Ok(self.bus.read_word(a & !1, false, self.cycles)?)
-    }
-
-    #[inline(always)]
     fn wr_w(&mut self, a: u16, v: u16) -> R<()> {
-        self.flag_io(a);
         self.cycles += B::WAIT_STATES;
-        Ok(self.bus.write_word(a & !1, v, false, self.cycles)?)
+        if a < IO_PAGE {
+            Ok(self.bus.write_word(a & !1, v, false, self.cycles)?)
+        } else {
+            self.flag_io();
+            Ok(io_write_word(self.bus, a & !1, v, self.cycles)?)
+        }
     }
 
     #[inline(always)]
     fn rd_b(&mut self, a: u16) -> R<u8> {
-        self.flag_io(a);
         self.cycles += B::WAIT_STATES;
-        Ok(self.bus.read_byte(a, false, self.cycles)?)
+        if a < IO_PAGE {
+            Ok(self.bus.read_byte(a, false, self.cycles)?)
+        } else {
+            self.flag_io();
+            Ok(io_read_byte(self.bus, a, self.cycles)?)
+        }
     }
 
     #[inline(always)]
     fn wr_b(&mut self, a: u16, v: u8) -> R<()> {
-        self.flag_io(a);
         self.cycles += B::WAIT_STATES;
-        Ok(self.bus.write_byte(a, v, false, self.cycles)?)
+        if a < IO_PAGE {
+            Ok(self.bus.write_byte(a, v, false, self.cycles)?)
+        } else {
+            self.flag_io();
+            Ok(io_write_byte(self.bus, a, v, self.cycles)?)
+        }
     }
 
     #[inline(always)]
@@ -533,93 +557,25 @@ impl<B: Bus> Fast<'_, B> {
         Ok(())
     }
 
-    /// Executes instruction word `w` (the PC already past it) if it is one of the fast
-    /// path's; `Ok(false)` (nothing done, nothing charged) if it is not.
+    /// [`Fast::exec_general`] out of line ([`general_arm`]), the state passed and given back
+    /// by value: the hot loop's state (`self`) never has its address taken, so that it
+    /// stays in host registers, and the general arm's many paths do not compete with the
+    /// hot handlers for them.
     #[inline(always)]
-    fn exec(&mut self, w: u16, e: Entry) -> R<bool> {
-        self.cycles += e.cost as u64;
-        // One arm per handler, each double-operand form with its operation a constant, so
-        // that the dispatch is one jump table; the mask (no handler is numbered 64 or more)
-        // lets it go without a range check.
-        match e.kind & 0o77 {
-            kind::GENERAL => return self.exec_general(w, e),
-            1 => self.double(w, 0, false)?,
-            2 => self.double(w, 1, false)?,
-            3 => self.double(w, 2, false)?,
-            4 => self.double(w, 3, false)?,
-            5 => self.double(w, 4, false)?,
-            6 => self.double(w, 5, false)?,
-            7 => self.double(w, 6, false)?,
-            8 => self.double(w, 0, true)?,
-            9 => self.double(w, 1, true)?,
-            10 => self.double(w, 2, true)?,
-            11 => self.double(w, 3, true)?,
-            12 => self.double(w, 4, true)?,
-            13 => self.double(w, 5, true)?,
-            14 => self.double(w, 6, true)?,
-            kind::SOB => {
-                let sr = ((w >> 6) & 7) as usize;
-                let v = self.r[sr].wrapping_sub(1);
-                self.r[sr] = v;
-                if v != 0 {
-                    self.pc = self.pc.wrapping_sub((w & 0o77) * 2);
-                } else {
-                    self.cycles -= timing::SOB_EXIT_SAVES as u64;
-                }
-            }
-            k @ kind::BRANCH..kind::CCC => {
-                let taken = kind::COND[(k - kind::BRANCH) as usize] >> (self.ps & 0o17) & 1;
-                self.branch(w, taken != 0);
-            }
-            kind::CCC => {
-                let bits = w & 0o17;
-                if w & 0o20 != 0 {
-                    self.ps |= bits;
-                } else {
-                    self.ps &= !bits;
-                }
-            }
-            33 => self.double_imm(w, 0)?,
-            34 => self.double_imm(w, 1)?,
-            35 => self.double_imm(w, 2)?,
-            36 => self.double_imm(w, 3)?,
-            37 => self.double_imm(w, 4)?,
-            38 => self.double_imm(w, 5)?,
-            39 => self.double_imm(w, 6)?,
-            kind::JSR_ABS => {
-                let sr = ((w >> 6) & 7) as usize;
-                // @#A is @(PC)+: the word after the instruction is the address.
-                let target = self.fetch()?;
-                let v = self.reg(sr);
-                let sp = self.r[6].wrapping_sub(2);
-                self.r[6] = sp;
-                self.wr_w(sp, v)?;
-                let link = self.pc;
-                self.set(sr, link);
-                self.pc = target;
-            }
-            41 => self.single(w, Op::Clr)?,
-            42 => self.single(w, Op::Tst)?,
-            43 => self.single(w, Op::Com)?,
-            44 => self.single(w, Op::Inc)?,
-            45 => self.single(w, Op::Dec)?,
-            46 => self.single(w, Op::Neg)?,
-            47 => self.single(w, Op::Adc)?,
-            48 => self.single(w, Op::Sbc)?,
-            49 => self.single(w, Op::Ror)?,
-            50 => self.single(w, Op::Rol)?,
-            51 => self.single(w, Op::Asr)?,
-            52 => self.single(w, Op::Asl)?,
-            kind::RTS => {
-                let dr = (w & 7) as usize;
-                let target = self.reg(dr);
-                self.pc = target;
-                let v = self.pop()?;
-                self.set(dr, v);
-            }
-            _ => return self.exec_general(w, e),
-        }
-        Ok(true)
+    fn general(&mut self, w: u16, e: Entry) -> R<bool> {
+        let (done, pc, ps, cycles, limit, io) = general_arm(
+            &mut *self.bus,
+            &mut *self.r,
+            w,
+            e,
+            (self.pc, self.ps, self.cycles, self.limit, self.io),
+        );
+        self.pc = pc;
+        self.ps = ps;
+        self.cycles = cycles;
+        self.limit = limit;
+        self.io = io;
+        done
     }
 
     /// [`Fast::exec`] for [`kind::GENERAL`] words, the cost already charged.
@@ -856,49 +812,20 @@ impl Cpu {
                 continue;
             }
             let mut regs = self.r;
-            let mut f = Fast {
-                bus: &mut *bus,
-                r: &mut regs,
+            let mut st = State {
                 pc: self.r[7],
                 ps: self.ps,
                 cycles: self.cycles,
+                instructions: self.instructions,
                 io: false,
             };
-            let mut n = self.instructions;
-            // `Ok(Some(w))`: word `w` was fetched (and counted) but needs the general
-            // executor.
-            let outcome: R<Option<u16>> = loop {
-                if f.cycles >= limit {
-                    break Ok(None);
-                }
-                let pc = f.pc;
-                if pc >= IO_PAGE {
-                    break Ok(None);
-                }
-                f.cycles += B::WAIT_STATES;
-                let w = match f.bus.read_word(pc & !1, false, f.cycles) {
-                    Ok(w) => w,
-                    Err(_) => break Err(Fault::Bus),
-                };
-                f.pc = pc.wrapping_add(2);
-                n += 1;
-                match f.exec(w, table[w as usize]) {
-                    Ok(true) => {
-                        if f.io {
-                            break Ok(None);
-                        }
-                    }
-                    Ok(false) => break Ok(Some(w)),
-                    Err(fault) => break Err(fault),
-                }
-            };
-            let (io, pc, ps, cycles) = (f.io, f.pc, f.ps, f.cycles);
+            let outcome = run_fast(bus, &mut regs, table, limit, &mut st);
             self.r = regs;
-            self.r[7] = pc;
-            self.ps = ps;
-            self.cycles = cycles;
-            self.instructions = n;
-            if io {
+            self.r[7] = st.pc;
+            self.ps = st.ps;
+            self.cycles = st.cycles;
+            self.instructions = st.instructions;
+            if st.io {
                 self.notify();
             }
             match outcome {
@@ -908,4 +835,226 @@ impl Cpu {
             }
         }
     }
+}
+
+/// [`Bus::read_word`] in USER space, out of line for the I/O page.
+#[cold]
+#[inline(never)]
+fn io_read_word<B: Bus>(bus: &mut B, a: u16, now: u64) -> Result<u16, BusError> {
+    bus.read_word(a, false, now)
+}
+
+/// [`Bus::write_word`] in USER space, out of line for the I/O page.
+#[cold]
+#[inline(never)]
+fn io_write_word<B: Bus>(bus: &mut B, a: u16, v: u16, now: u64) -> Result<(), BusError> {
+    bus.write_word(a, v, false, now)
+}
+
+/// [`Bus::read_byte`] in USER space, out of line for the I/O page.
+#[cold]
+#[inline(never)]
+fn io_read_byte<B: Bus>(bus: &mut B, a: u16, now: u64) -> Result<u8, BusError> {
+    bus.read_byte(a, false, now)
+}
+
+/// [`Bus::write_byte`] in USER space, out of line for the I/O page.
+#[cold]
+#[inline(never)]
+fn io_write_byte<B: Bus>(bus: &mut B, a: u16, v: u8, now: u64) -> Result<(), BusError> {
+    bus.write_byte(a, v, false, now)
+}
+
+/// [`Fast::exec_general`] on the state `(pc, ps, cycles, limit, io)`; gives back its result
+/// and the new state.
+#[inline(never)]
+fn general_arm<B: Bus>(
+    bus: &mut B,
+    r: &mut [u16; 8],
+    w: u16,
+    e: Entry,
+    (pc, ps, cycles, limit, io): (u16, u16, u64, u64, bool),
+) -> (R<bool>, u16, u16, u64, u64, bool) {
+    let mut g = Fast {
+        bus,
+        r,
+        pc,
+        ps,
+        cycles,
+        limit,
+        io,
+    };
+    let done = g.exec_general(w, e);
+    (done, g.pc, g.ps, g.cycles, g.limit, g.io)
+}
+
+/// The CPU state [`run_fast`] takes and gives back, besides the registers.
+struct State {
+    pc: u16,
+    ps: u16,
+    cycles: u64,
+    instructions: u64,
+    /// Out: an access touched the I/O page.
+    io: bool,
+}
+
+/// The fast path's loop, until `cycles >= limit`, an access to the I/O page, a PC in the
+/// I/O page, a fault (`Err`) or a word it does not run (`Ok(Some(w))`: fetched and counted,
+/// for the general executor). A function of its own, with its state in locals that never
+/// have their address taken, so that the register allocator sees this loop alone and keeps
+/// the PC, the PS, the clock and the counts in host registers.
+// The match lists handler numbers one by one where a range would read better: a range
+// pattern is tested apart from the jump table (measured: 5 host instructions more per
+// guest instruction).
+#[allow(clippy::manual_range_patterns)]
+#[inline(never)]
+fn run_fast<B: Bus>(
+    bus: &mut B,
+    r: &mut [u16; 8],
+    table: &[Entry; 0o200000],
+    limit: u64,
+    st: &mut State,
+) -> R<Option<u16>> {
+    let mut f = Fast {
+        bus,
+        r,
+        pc: st.pc,
+        ps: st.ps,
+        cycles: st.cycles,
+        limit,
+        io: false,
+    };
+    let mut n = st.instructions;
+    // A handler's result: a fault leaves the loop.
+    macro_rules! ok {
+        ($e:expr) => {
+            match $e {
+                Ok(v) => v,
+                Err(fault) => break Err(fault),
+            }
+        };
+    }
+    let outcome = loop {
+        // Also true after an access to the I/O page (`Fast::limit`).
+        if f.cycles >= f.limit {
+            break Ok(None);
+        }
+        let pc = f.pc;
+        if pc >= IO_PAGE {
+            break Ok(None);
+        }
+        f.cycles += B::WAIT_STATES;
+        let w = match f.bus.read_word(pc & !1, false, f.cycles) {
+            Ok(w) => w,
+            Err(_) => break Err(Fault::Bus),
+        };
+        f.pc = pc.wrapping_add(2);
+        n += 1;
+        let e = table[w as usize];
+        f.cycles += e.cost as u64;
+        // One arm per handler, each double-operand form with its operation a constant, so
+        // that the dispatch is one jump table; the mask (no handler is numbered 64 or more)
+        // lets it go without a range check. Each arm goes on to the next instruction by
+        // itself, and leaves the loop only on a fault or a word for the general executor.
+        match e.kind & 0o77 {
+            kind::GENERAL => match f.general(w, e) {
+                Ok(true) => {}
+                Ok(false) => break Ok(Some(w)),
+                Err(fault) => break Err(fault),
+            },
+            1 => ok!(f.double(w, 0, false)),
+            2 => ok!(f.double(w, 1, false)),
+            3 => ok!(f.double(w, 2, false)),
+            4 => ok!(f.double(w, 3, false)),
+            5 => ok!(f.double(w, 4, false)),
+            6 => ok!(f.double(w, 5, false)),
+            7 => ok!(f.double(w, 6, false)),
+            8 => ok!(f.double(w, 0, true)),
+            9 => ok!(f.double(w, 1, true)),
+            10 => ok!(f.double(w, 2, true)),
+            11 => ok!(f.double(w, 3, true)),
+            12 => ok!(f.double(w, 4, true)),
+            13 => ok!(f.double(w, 5, true)),
+            14 => ok!(f.double(w, 6, true)),
+            kind::SOB => {
+                let sr = ((w >> 6) & 7) as usize;
+                let v = f.r[sr].wrapping_sub(1);
+                f.r[sr] = v;
+                if v != 0 {
+                    f.pc = f.pc.wrapping_sub((w & 0o77) * 2);
+                } else {
+                    f.cycles -= timing::SOB_EXIT_SAVES as u64;
+                }
+            }
+            // Listed value by value (a range pattern would be tested apart from the jump
+            // table).
+            k @ (16 | 17 | 18 | 19 | 20 | 21 | 22 | 23 | 24 | 25 | 26 | 27 | 28 | 29 | 30) => {
+                let taken = kind::COND[(k - kind::BRANCH) as usize] >> (f.ps & 0o17) & 1;
+                f.branch(w, taken != 0);
+            }
+            kind::CCC => {
+                let bits = w & 0o17;
+                if w & 0o20 != 0 {
+                    f.ps |= bits;
+                } else {
+                    f.ps &= !bits;
+                }
+            }
+            33 => ok!(f.double_imm(w, 0)),
+            34 => ok!(f.double_imm(w, 1)),
+            35 => ok!(f.double_imm(w, 2)),
+            36 => ok!(f.double_imm(w, 3)),
+            37 => ok!(f.double_imm(w, 4)),
+            38 => ok!(f.double_imm(w, 5)),
+            39 => ok!(f.double_imm(w, 6)),
+            kind::JSR_ABS => {
+                let sr = ((w >> 6) & 7) as usize;
+                // @#A is @(PC)+: the word after the instruction is the address.
+                let target = ok!(f.fetch());
+                let v = f.reg(sr);
+                let sp = f.r[6].wrapping_sub(2);
+                f.r[6] = sp;
+                ok!(f.wr_w(sp, v));
+                let link = f.pc;
+                f.set(sr, link);
+                f.pc = target;
+            }
+            41 => ok!(f.single(w, Op::Clr)),
+            42 => ok!(f.single(w, Op::Tst)),
+            43 => ok!(f.single(w, Op::Com)),
+            44 => ok!(f.single(w, Op::Inc)),
+            45 => ok!(f.single(w, Op::Dec)),
+            46 => ok!(f.single(w, Op::Neg)),
+            47 => ok!(f.single(w, Op::Adc)),
+            48 => ok!(f.single(w, Op::Sbc)),
+            49 => ok!(f.single(w, Op::Ror)),
+            50 => ok!(f.single(w, Op::Rol)),
+            51 => ok!(f.single(w, Op::Asr)),
+            52 => ok!(f.single(w, Op::Asl)),
+            kind::RTS => {
+                let dr = (w & 7) as usize;
+                let target = f.reg(dr);
+                f.pc = target;
+                let v = ok!(f.pop());
+                f.set(dr, v);
+            }
+            // No word has these: with every value of the mask listed, the jump table
+            // needs no range check.
+            53 | 54 | 55 | 56 | 57 | 58 | 59 | 60 | 61 | 62 | 63 => match f.general(w, e) {
+                Ok(true) => {}
+                Ok(false) => break Ok(Some(w)),
+                Err(fault) => break Err(fault),
+            },
+            64.. => unreachable!("the handler number is masked to six bits"),
+        }
+    };
+    let (pc, ps, cycles, io) = (f.pc, f.ps, f.cycles, f.io);
+    *st = State {
+        pc,
+        ps,
+        cycles,
+        instructions: n,
+        io,
+    };
+    outcome
 }
