@@ -52,6 +52,32 @@ pub(crate) mod kind {
     /// Word single-operand on `R` or `(R)` with R0-R6: `SINGLE + index` (see [`SINGLES`]).
     pub const SINGLE: u8 = 41;
 
+    /// Byte single-operand on `R` or `(R)` with R0-R6: `SINGLE_B + index` (see
+    /// [`SINGLES_B`]).
+    pub const SINGLE_B: u8 = 53;
+    /// Byte double-operand (MOVB CMPB BITB BICB BISB) with each operand `R` or `(R)` with
+    /// R0-R6, or an immediate `#n`: `DOUBLE_B + index` (see [`DOUBLES_B`]).
+    pub const DOUBLE_B: u8 = 65;
+
+    /// The byte single-operand instructions of [`SINGLE_B`], in index order.
+    pub const SINGLES_B: [Op; 12] = [
+        Op::Clrb,
+        Op::Tstb,
+        Op::Comb,
+        Op::Incb,
+        Op::Decb,
+        Op::Negb,
+        Op::Adcb,
+        Op::Sbcb,
+        Op::Rorb,
+        Op::Rolb,
+        Op::Asrb,
+        Op::Aslb,
+    ];
+
+    /// The byte double-operand instructions of [`DOUBLE_B`], in index order.
+    pub const DOUBLES_B: [Op; 5] = [Op::Movb, Op::Cmpb, Op::Bitb, Op::Bicb, Op::Bisb];
+
     /// The single-operand instructions of [`SINGLE`], in index order.
     pub const SINGLES: [Op; 12] = [
         Op::Clr,
@@ -171,6 +197,18 @@ pub(crate) mod kind {
             && dr != 7
         {
             return SINGLE + i as u8;
+        }
+        if let Some(i) = SINGLES_B.iter().position(|&o| o == op)
+            && dm <= 1
+            && dr != 7
+        {
+            return SINGLE_B + i as u8;
+        }
+        if let Some(i) = DOUBLES_B.iter().position(|&d| d == op)
+            && simple(sm, sr)
+            && simple(dm, dr)
+        {
+            return DOUBLE_B + i as u8;
         }
         if let Some(i) = BRANCHES.iter().position(|&b| b == op) {
             return BRANCH + i as u8;
@@ -498,6 +536,86 @@ impl<B: Bus> Fast<'_, B> {
                 let (r, vc) = single_word(op, d, c_in);
                 self.put_w(l, r)?;
                 self.flags(0, nz16(r) | vc);
+            }
+        }
+        Ok(())
+    }
+
+    /// A byte single-operand instruction (`kind::SINGLES_B`) on `R` or `(R)`, R0-R6 (the
+    /// general arm's byte forms).
+    #[inline(always)]
+    fn single_b(&mut self, w: u16, op: Op) -> R<()> {
+        let dr = (w & 7) as usize;
+        let l = if w & 0o70 == 0 {
+            Loc::Reg(dr)
+        } else {
+            Loc::Mem(self.r[dr])
+        };
+        match op {
+            Op::Clrb => {
+                self.put_b_rmw(l, 0)?;
+                self.flags(0, psw::Z);
+            }
+            Op::Tstb => {
+                let d = self.get_b(l)?;
+                self.flags(0, nz8(d));
+            }
+            _ => {
+                let d = self.get_b(l)?;
+                let c_in = self.ps & psw::C;
+                let (r, vc) = single_byte(op, d, c_in);
+                self.put_b(l, r)?;
+                self.flags(0, nz8(r) | vc);
+            }
+        }
+        Ok(())
+    }
+
+    /// An operand of `kind::DOUBLE_B`: `R` or `(R)` with R0-R6, or `#n` (mode 2 on the PC,
+    /// which steps by 2 for bytes too).
+    #[inline(always)]
+    fn simple_loc(&mut self, mode: u16, r: usize) -> Loc {
+        match mode {
+            0 => Loc::Reg(r),
+            1 => Loc::Mem(self.r[r]),
+            _ => {
+                let a = self.pc;
+                self.pc = a.wrapping_add(2);
+                Loc::Mem(a)
+            }
+        }
+    }
+
+    /// A byte double-operand instruction (`kind::DOUBLES_B[i]`) on simple operands (the
+    /// general arm's byte forms).
+    #[inline(always)]
+    fn double_b(&mut self, w: u16, i: u8) -> R<()> {
+        let (sm, sr) = ((w >> 9) & 7, ((w >> 6) & 7) as usize);
+        let (dm, dr) = ((w >> 3) & 7, (w & 7) as usize);
+        let sl = self.simple_loc(sm, sr);
+        let s = self.get_b(sl)?;
+        let dl = self.simple_loc(dm, dr);
+        match i {
+            0 => {
+                match dl {
+                    Loc::Reg(r) => self.r[r] = s as i8 as i16 as u16,
+                    Loc::Mem(_) => self.put_b_rmw(dl, s)?,
+                }
+                self.flags(psw::C, nz8(s));
+            }
+            1 => {
+                let d = self.get_b(dl)?;
+                self.flags(0, sub8(s, d));
+            }
+            2 => {
+                let d = self.get_b(dl)?;
+                self.flags(psw::C, nz8(s & d));
+            }
+            _ => {
+                let d = self.get_b(dl)?;
+                let r = if i == 3 { d & !s } else { d | s };
+                self.put_b(dl, r)?;
+                self.flags(psw::C, nz8(r));
             }
         }
         Ok(())
@@ -953,10 +1071,10 @@ fn run_fast<B: Bus>(
         let e = table[w as usize];
         f.cycles += e.cost as u64;
         // One arm per handler, each double-operand form with its operation a constant, so
-        // that the dispatch is one jump table; the mask (no handler is numbered 64 or more)
+        // that the dispatch is one jump table; the mask (no handler is numbered 128 or more)
         // lets it go without a range check. Each arm goes on to the next instruction by
         // itself, and leaves the loop only on a fault or a word for the general executor.
-        match e.kind & 0o77 {
+        match e.kind & 0o177 {
             kind::GENERAL => match f.general(w, e) {
                 Ok(true) => {}
                 Ok(false) => break Ok(Some(w)),
@@ -1038,14 +1156,36 @@ fn run_fast<B: Bus>(
                 let v = ok!(f.pop());
                 f.set(dr, v);
             }
+            53 => ok!(f.single_b(w, Op::Clrb)),
+            54 => ok!(f.single_b(w, Op::Tstb)),
+            55 => ok!(f.single_b(w, Op::Comb)),
+            56 => ok!(f.single_b(w, Op::Incb)),
+            57 => ok!(f.single_b(w, Op::Decb)),
+            58 => ok!(f.single_b(w, Op::Negb)),
+            59 => ok!(f.single_b(w, Op::Adcb)),
+            60 => ok!(f.single_b(w, Op::Sbcb)),
+            61 => ok!(f.single_b(w, Op::Rorb)),
+            62 => ok!(f.single_b(w, Op::Rolb)),
+            63 => ok!(f.single_b(w, Op::Asrb)),
+            64 => ok!(f.single_b(w, Op::Aslb)),
+            65 => ok!(f.double_b(w, 0)),
+            66 => ok!(f.double_b(w, 1)),
+            67 => ok!(f.double_b(w, 2)),
+            68 => ok!(f.double_b(w, 3)),
+            69 => ok!(f.double_b(w, 4)),
             // No word has these: with every value of the mask listed, the jump table
             // needs no range check.
-            53 | 54 | 55 | 56 | 57 | 58 | 59 | 60 | 61 | 62 | 63 => match f.general(w, e) {
-                Ok(true) => {}
-                Ok(false) => break Ok(Some(w)),
-                Err(fault) => break Err(fault),
-            },
-            64.. => unreachable!("the handler number is masked to six bits"),
+            70 | 71 | 72 | 73 | 74 | 75 | 76 | 77 | 78 | 79 | 80 | 81 | 82 | 83 | 84 | 85 | 86
+            | 87 | 88 | 89 | 90 | 91 | 92 | 93 | 94 | 95 | 96 | 97 | 98 | 99 | 100 | 101 | 102
+            | 103 | 104 | 105 | 106 | 107 | 108 | 109 | 110 | 111 | 112 | 113 | 114 | 115 | 116
+            | 117 | 118 | 119 | 120 | 121 | 122 | 123 | 124 | 125 | 126 | 127 => {
+                match f.general(w, e) {
+                    Ok(true) => {}
+                    Ok(false) => break Ok(Some(w)),
+                    Err(fault) => break Err(fault),
+                }
+            }
+            128.. => unreachable!("the handler number is masked to seven bits"),
         }
     };
     let (pc, ps, cycles, io) = (f.pc, f.ps, f.cycles, f.io);
