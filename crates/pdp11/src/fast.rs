@@ -1033,9 +1033,12 @@ fn run_fast<B: Bus>(
     limit: u64,
     st: &mut State,
 ) -> R<Option<u16>> {
+    // A copy in this frame: addressed from the stack pointer, the registers need no host
+    // register of their own for their address.
+    let mut regs = *r;
     let mut f = Fast {
         bus,
-        r,
+        r: &mut regs,
         pc: st.pc,
         ps: st.ps,
         cycles: st.cycles,
@@ -1189,6 +1192,7 @@ fn run_fast<B: Bus>(
         }
     };
     let (pc, ps, cycles, io) = (f.pc, f.ps, f.cycles, f.io);
+    *r = regs;
     *st = State {
         pc,
         ps,
