@@ -11,6 +11,23 @@
 //! HALT mode or fetched from the I/O page, goes through the general executor (module
 //! `execute`) with the locals written back first.
 //!
+//! The words it runs by itself are those with a handler (`kind`, chosen once per opcode in
+//! the decode table): the word double-operand instructions on `R`, `(R)` and `#n`, the
+//! byte double-operand ones (MOVB CMPB BITB BICB BISB) on the same, the word and byte
+//! single-operand ones on `R` and `(R)`, SOB, the branches, the condition-code operators,
+//! `JSR R,@#A` and RTS; any other mode goes through the general arm (this module's copy of
+//! the executor's operand flow, out of line).
+//!
+//! How the loop is kept short (each measured with cachegrind's host instruction count per
+//! guest instruction, which the host load does not disturb): the loop is a function of its
+//! own (`run_fast`) whose state lives in locals that never have their address taken (the
+//! general arm gets and gives back the state by value), so that the PC, PS, clock and
+//! counts stay in host registers; the registers are a copy in that function's frame; an
+//! I/O-page access branches to a cold copy of the bus call, so the RAM case is the straight
+//! path; each handler goes on to the next instruction by itself rather than through a
+//! result the loop tests; and the dispatch `match` lists every value of the masked handler
+//! number, so that its jump table needs no range check.
+//!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
 //! in the same order with the same wait states and clock, and a bus error is handled by

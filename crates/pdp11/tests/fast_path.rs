@@ -1,9 +1,10 @@
 //! The run loop's fast path against the general executor: random programs (weighted
 //! towards the forms the fast path handles, with every addressing mode, SP and PC
 //! operands, odd addresses, I/O-page addresses that bus-error or answer, traps and
-//! reserved words mixed in) run once with [`Cpu::run`] and once with [`Cpu::run_general`], with zero and with
-//! three wait states per bus transfer; registers, PS, clock, instruction count, stop
-//! reason, memory and the bus's transfer counts must agree.
+//! reserved words mixed in; word and byte forms on R, (R) and #n among them) run once with
+//! [`Cpu::run`] and once with [`Cpu::run_general`], with zero and with three wait states
+//! per bus transfer; registers, PS, clock, instruction count, stop reason, memory and the
+//! bus's transfer counts must agree.
 
 mod common;
 
@@ -67,6 +68,17 @@ fn word() -> impl Strategy<Value = u16> {
         0u16..8,
     )
         .prop_map(|(op, sm, sr, dm, dr)| op << 12 | sm << 9 | sr << 6 | dm << 3 | dr);
+    // Word and byte double-operand words whose operands are each R, (R) or #n (the fast
+    // path's immediate and byte handlers).
+    let operand = || prop_oneof![(0u16..2, 0u16..8).prop_map(|(m, r)| m << 3 | r), Just(0o27)];
+    let simple_double = (
+        prop::sample::select(vec![
+            1u16, 2, 3, 4, 5, 6, 0o11, 0o12, 0o13, 0o14, 0o15, 0o16,
+        ]),
+        operand(),
+        operand(),
+    )
+        .prop_map(|(op, ss, dd)| op << 12 | ss << 6 | dd);
     let single = (0o50u16..0o64, 0u16..0o100, any::<bool>())
         .prop_map(|(op, dd, byte)| (if byte { 0o100000 } else { 0 }) | op << 6 | dd);
     let branch = (0u16..16, any::<u8>()).prop_map(|(c, off)| {
@@ -89,6 +101,7 @@ fn word() -> impl Strategy<Value = u16> {
     prop_oneof![
         4 => double,
         3 => reg_double,
+        2 => simple_double,
         3 => single,
         3 => branch,
         3 => control,
@@ -223,6 +236,10 @@ fn loops_agree() {
     for code in [
         &[0o060302u16, 0o077002, 0o000000][..],
         &[0o061302, 0o010214, 0o077003, 0o000000][..],
+        // MOVB (R3),R2; CMPB #7,(R4); INCB R1; BICB R2,(R4); SOB R0: the byte handlers.
+        &[
+            0o111302, 0o122714, 0o000007, 0o105201, 0o140214, 0o077006, 0o000000,
+        ][..],
     ] {
         let c = Case {
             code: code.to_vec(),
