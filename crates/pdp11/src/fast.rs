@@ -26,7 +26,11 @@
 //! I/O-page access branches to a cold copy of the bus call, so the RAM case is the straight
 //! path; each handler goes on to the next instruction by itself rather than through a
 //! result the loop tests; and the dispatch `match` lists every value of the masked handler
-//! number, so that its jump table needs no range check.
+//! number, so that its jump table needs no range check. Host instructions per guest
+//! instruction, before this rework and after: `dvk bench` loop (a) 55.0 -> 42.0, loop (b)
+//! 70.4 -> 49.7, 791401 68.9 -> 57.8. Tried and dropped, being slower: a clock counting
+//! down to the limit, a two-byte table of handler and cost for the fast path, and a match
+//! over all 256 handler values without the mask.
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
