@@ -92,6 +92,15 @@ fn dir_lists_the_volume() {
         l2.contains("PIP   .SAV") && !l2.contains("SYSMAC.SML"),
         "{l2}"
     );
+    // With no file named it lists DK: (here SY:), as R DIR with *.* does; an empty line
+    // would make DIR.SAV print only its version.
+    s.at("\r\n.", "DIR");
+    let l3 = s.expect("Free blocks", 60);
+    let totals = listing.lines().find(|l| l.contains("Files,")).unwrap();
+    assert!(
+        l3.contains(totals),
+        "DIR gave:\n{l3}\nR DIR gave:\n{listing}"
+    );
     let m = s.finish();
     drop(m);
     assert_eq!(std::fs::read(&sy).unwrap(), img, "DIR changes nothing");

@@ -173,7 +173,18 @@ impl Rafos {
         let result = match name {
             "R" => self.run_command(cpu, b, rest, "SY"),
             "RUN" => self.run_command(cpu, b, rest, "DK"),
-            "DIRECTORY" => self.utility(cpu, b, "DIR", rest.to_string(), |me| me.native_dir(rest)),
+            "DIRECTORY" => {
+                // RT-11's DIRECTORY lists DK: when no device or file is named; an empty
+                // line would make DIR.SAV print only its version.
+                let (spec, options) = rest.split_at(rest.find('/').unwrap_or(rest.len()));
+                let spec = match spec.trim() {
+                    "" => "DK:",
+                    s => s,
+                };
+                self.utility(cpu, b, "DIR", format!("{spec}{options}"), |me| {
+                    me.native_dir(spec)
+                })
+            }
             "COPY" => {
                 let (a, c) = two_args(rest);
                 self.utility(cpu, b, "PIP", format!("{c}={a}"), |me| {
