@@ -16,7 +16,7 @@
 #     the window must then show the deposited character, not the typed one. F6 must write
 #     dvk-001.snap, which `dvk run --headless --restore` must accept and run on from.
 #   rafos: `--rafos` with SY: a copy of ../shared/disks/rt11-utils.dsk and DK: a host
-#     folder holding T.MAC: R PIP copies SY:STARTS.COM to DK:, R MACRO assembles T.MAC into
+#     folder holding T.MAC: DIR lists DK: through DIR.SAV, R PIP copies SY:STARTS.COM to DK:, R MACRO assembles T.MAC into
 #     T.OBJ and T.LST, ^C after each; R DBAS (Vilnius BASIC) prints PRINT 2+2 and SYSTEM
 #     goes back to the layer's prompt. The same keys, each line once the program has
 #     prompted, go to a headless run first (a debugger script of send/expect); the window
@@ -60,6 +60,9 @@ if [ -f "$utils" ]; then
     | tee rafos/dk-window/T.MAC > rafos/dk-headless/T.MAC
   cat > rafos/keys.dvk <<'KEYS'
 expect "free words"
+expect "\r\n."
+send "DIR\r"
+expect " Free blocks"
 expect "\r\n."
 send "R PIP\r"
 expect "*"
@@ -217,6 +220,8 @@ if [ -d rafos ]; then
   t=$(date +%s.%N)
   start --rafos --disk SY=window.dsk --dir DK=dk-window
   wait_for "free words" "." 20
+  xdotool type --delay 80 "DIR"; key Return
+  wait_for " Free blocks" "." 20
   xdotool type --delay 80 "R PIP"; key Return
   wait_for "R PIP" "*" 20
   xdotool type --delay 80 "DK:COPY.COM=SY:STARTS.COM"; key Return
@@ -236,7 +241,7 @@ if [ -d rafos ]; then
   xdotool type --delay 80 "SYSTEM"; key Return
   wait_same headless.txt 20
   stop
-  echo "window-smoke: rafos: PIP, MACRO, BASIC in $(elapsed "$t") s"
+  echo "window-smoke: rafos: DIR, PIP, MACRO, BASIC in $(elapsed "$t") s"
   cd ..
 fi
 # The debugger from the window: F8, then console commands through the FIFO on stdin.
@@ -367,7 +372,7 @@ done
 if [ -d rafos ]; then
   last=$(ls rafos/dvk-*.txt | sort | tail -1)
   last=${last%.txt}
-  echo "window-smoke: rafos: R PIP, R MACRO, R DBAS: window screen text equals the headless one: passed"
+  echo "window-smoke: rafos: DIR, R PIP, R MACRO, R DBAS: window screen text equals the headless one: passed"
   if cmp -s "$last.png" rafos/headless.png; then
     echo "window-smoke: rafos: window picture equals the headless picture: passed"
   else
