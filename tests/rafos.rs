@@ -768,3 +768,32 @@ fn one_ctrl_c_ends_a_waiting_program_when_it_comes_at_the_emt_entry() {
     assert!(s.m.service.as_ref().unwrap().exit_code().is_none());
     s.finish();
 }
+
+/// .HRESET is the RESET instruction and then .SRESET (rt11.md 1.2, SJ): bus INIT puts the
+/// KGD back to text only (a program had turned the text off, CR 040000), and the console
+/// goes on working, echo and output, with the monitor's interrupts on again.
+#[test]
+fn hreset_resets_the_bus_and_the_console_goes_on() {
+    let dk = folder("hreset");
+    put_program(
+        &dk,
+        "H.SAV",
+        "\t.ASECT\n\t. = 1000\nSTART:\tMOV\t#40000,@#176640\n\tMOV\t#M1,R0\n\tEMT\t351\n\
+         \tEMT\t357\n\tMOV\t@#176640,R1\n\tMOV\t#M2,R0\n\tTST\tR1\n\tBEQ\t1$\n\tMOV\t#M3,R0\n\
+         1$:\tEMT\t351\n\tEMT\t350\n\
+         M1:\t.ASCIZ\t/BEFORE/\nM2:\t.ASCIZ\t/TEXT ON/\nM3:\t.ASCIZ\t/TEXT OFF/\n\t.EVEN\n\t.END\tSTART\n",
+    );
+    let mut s = Session::with_volumes(&[("DK", &dk)]);
+    s.at("\r\n.", "R H");
+    s.expect("\r\n.", 10);
+    assert!(
+        s.seen.ends_with(".R H\r\nBEFORE\r\nTEXT ON\r\n."),
+        "{:?}",
+        s.seen
+    );
+    assert_eq!(s.m.board.kgd.cr, 0);
+    s.send("TYPE NONE.TXT\r");
+    s.expect("\r\n.", 10);
+    assert!(s.seen.contains(".TYPE NONE.TXT\r\n"), "{:?}", s.seen);
+    s.finish();
+}
