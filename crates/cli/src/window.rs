@@ -73,10 +73,9 @@ pub struct WindowOpts {
 /// tap, a key sent by a tool such as xdotool) is found only here.
 #[derive(Debug, Default)]
 struct Inputs {
-    chars: Vec<char>,
     downs: Vec<Press>,
-    /// The characters and the key downs in the order they came, for putting a frame's
-    /// presses and characters back in that order ([`in_order`]).
+    /// The text characters and the key downs in the order they came, for putting a
+    /// frame's presses and characters back in that order ([`in_order`]).
     log: Vec<Logged>,
     /// Left Shift, right Shift, left Ctrl, right Ctrl.
     held: [bool; 4],
@@ -97,9 +96,7 @@ impl InputCallback for TextInput {
         if let Some(c) = char::from_u32(uni_char)
             && !c.is_control()
         {
-            let mut i = self.0.borrow_mut();
-            i.chars.push(c);
-            i.log.push(Logged::Char(c));
+            self.0.borrow_mut().log.push(Logged::Char(c));
         }
     }
 
@@ -140,32 +137,23 @@ enum Input {
 /// go first. On a slow frame (a busy host) the last letter of a line and its Return can
 /// come in one frame, and Return must not overtake the letter.
 fn in_order(presses: Vec<Press>, log: &[Logged]) -> Vec<Input> {
-    let mut claimed = vec![false; presses.len()];
-    let slots: Vec<Option<usize>> = log
+    let mut left: Vec<Option<Press>> = presses.into_iter().map(Some).collect();
+    let placed: Vec<Input> = log
         .iter()
-        .map(|l| match l {
-            Logged::Down(k) => {
-                let i = (0..presses.len()).find(|&i| !claimed[i] && presses[i].key == *k);
-                if let Some(i) = i {
-                    claimed[i] = true;
-                }
-                i
-            }
-            Logged::Char(_) => None,
+        .filter_map(|l| match *l {
+            Logged::Char(c) => Some(Input::Char(c)),
+            Logged::Down(k) => left
+                .iter_mut()
+                .find(|p| p.is_some_and(|p| p.key == k))
+                .and_then(Option::take)
+                .map(Input::Press),
         })
         .collect();
-    let mut out: Vec<Input> = (0..presses.len())
-        .filter(|&i| !claimed[i])
-        .map(|i| Input::Press(presses[i]))
-        .collect();
-    for (l, slot) in log.iter().zip(slots) {
-        match (l, slot) {
-            (Logged::Char(c), _) => out.push(Input::Char(*c)),
-            (Logged::Down(_), Some(i)) => out.push(Input::Press(presses[i])),
-            (Logged::Down(_), None) => {}
-        }
-    }
-    out
+    left.into_iter()
+        .flatten()
+        .map(Input::Press)
+        .chain(placed)
+        .collect()
 }
 
 /// Key presses the window's key state may miss. The state is read once a frame, and a
@@ -358,7 +346,6 @@ pub fn run(mut m: Machine, opts: WindowOpts, debug: &crate::debug::DebugOpts) ->
         let ctrl = window.is_key_down(Key::LeftCtrl) || window.is_key_down(Key::RightCtrl);
         let downs = std::mem::take(&mut inputs.borrow_mut().downs);
         let log = std::mem::take(&mut inputs.borrow_mut().log);
-        inputs.borrow_mut().chars.clear();
         let pressed = window.get_keys_pressed(KeyRepeat::Yes);
         let presses = taps.frame(&pressed, shift, ctrl, &downs, |k| window.is_key_down(k));
         let frame_ctrl = ctrl;
@@ -601,11 +588,16 @@ mod tests {
         cb.set_key_state(Key::F10, true);
         cb.add_char('x' as u32);
         let downs = std::mem::take(&mut inputs.borrow_mut().downs);
-        assert_eq!(
-            inputs.borrow().chars,
-            ['x'],
-            "control characters are not text"
-        );
+        let chars: Vec<char> = inputs
+            .borrow()
+            .log
+            .iter()
+            .filter_map(|l| match *l {
+                Logged::Char(c) => Some(c),
+                Logged::Down(_) => None,
+            })
+            .collect();
+        assert_eq!(chars, ['x'], "control characters are not text");
         let mut taps = Taps::default();
         // Frame 1: Enter and F10 still down, not reported yet (as the window does).
         let held = |k| k == Key::Enter || k == Key::F10;
