@@ -152,12 +152,10 @@ impl Rafos {
             0o357 => {
                 // SJ's .HRESET (rt11.md 1.2): the RESET instruction, that is bus INIT
                 // (every device's interrupt enables off, the KGD back to text only, the
-                // floppy controllers idle), then .SRESET. The monitor's console
-                // interrupts go back on, the receiver's and, with output waiting, the
-                // transmitter's.
+                // floppy controllers idle), then .SRESET, with the monitor's console
+                // interrupts back on.
                 pdp11::Bus::reset(b, cpu.cycles);
-                b.uart.write(0o177560, 0o100, cpu.cycles);
-                self.kick(cpu, b);
+                self.console_on(cpu, b);
                 self.program_sreset(b);
                 Done::Ok(0)
             }

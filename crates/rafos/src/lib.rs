@@ -640,6 +640,13 @@ impl Rafos {
         Self::wr(b, a, if on { ps | 1 } else { ps & !1 });
     }
 
+    /// The monitor's console interrupts on: the receiver's always, the transmitter's while
+    /// there is output (at boot and after .HRESET's bus RESET).
+    pub(crate) fn console_on(&mut self, cpu: &Cpu, b: &mut Board) {
+        b.uart.write(0o177560, 0o100, cpu.cycles);
+        self.kick(cpu, b);
+    }
+
     /// Output that goes on when the UART can take it.
     pub(crate) fn kick(&mut self, cpu: &Cpu, b: &mut Board) {
         if self.term.wants_tx() {
@@ -958,8 +965,7 @@ impl dvk::service::Service for Rafos {
         self.install(b);
         self.attach_drives(b);
         b.clock_enabled = true;
-        // Receiver interrupts on; the transmitter's go on while there is output.
-        b.uart.write(0o177560, 0o100, cpu.cycles);
+        self.console_on(cpu, b);
         if self.cfg_one_shot.is_none() {
             self.term.print_force(&format!(
                 "\r\nRAFOS-like monitor V05.04 (DVK-3 emulator)\r\n{} memory, {} free words\r\n",
