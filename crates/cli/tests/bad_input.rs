@@ -618,6 +618,10 @@ const CASES: &[Case] = &[
         "dvk: invalid value 'abc' for '--instructions <INSTRUCTIONS>': invalid digit found in string (dvk bench --help lists the options)",
     ),
     case(
+        &["bench", "--only", "ax"],
+        "dvk: invalid value 'ax' for '--only <LETTERS>': 'x' is not a workload (the workloads are a b c d e) (dvk bench --help lists the options)",
+    ),
+    case(
         &["bench", "--testrom", "missing.bin"],
         "dvk: missing.bin: No such file or directory",
     ),

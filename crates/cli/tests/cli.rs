@@ -420,6 +420,17 @@ fn bench_prints_figures() {
 }
 
 #[test]
+fn bench_only_runs_the_workloads_named() {
+    let out = dvk(&["bench", "--instructions", "200000", "--only", "b"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(s.contains("(b) ADD (R3),R2"), "{s}");
+    for other in ["(a) ", "(c) ", "(d) ", "(e) "] {
+        assert!(!s.contains(other), "{other} ran: {s}");
+    }
+}
+
+#[test]
 fn bench_compare_runs_simh_or_names_the_missing_program() {
     let out = dvk(&[
         "bench",
