@@ -14,6 +14,11 @@
 //! ratio. Speeds are per CPU second of the emulating thread (ours from
 //! /proc/thread-self/schedstat, SIMH's from the shell's `times`), so that other load on the
 //! host does not tilt the ratio; the wall-clock seconds are printed beside them.
+//!
+//! `--rounds N` runs (a) and (b) N times each, ours and SIMH's in turn, and ends each with a
+//! line of the best round of each (the most MIPS) and their ratio, with the median of the
+//! rounds' ratios beside it: a shared host's speed drifts by a quarter within a minute, and
+//! the best of several alternating rounds is what each program can do when nothing slows it.
 
 use anyhow::Result;
 use clap::Args;
@@ -40,6 +45,10 @@ pub struct BenchArgs {
     /// The workloads to run, by letter (e.g. `--only ab`, `--only c`); all by default.
     #[arg(long, value_name = "LETTERS", value_parser = parse_only)]
     only: Option<String>,
+    /// Rounds of (a) and (b), ours and SIMH's in turn, reported each and as the best round
+    /// of each.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+    rounds: u32,
 }
 
 /// `--only`: one or more of the workload letters a-e.
@@ -226,6 +235,31 @@ fn report_simh(name: &str, ours: &Figures, simh: &Figures) -> Result<()> {
     ))
 }
 
+/// The best of the rounds' MIPS, ours and SIMH's (when compared), and the ratios.
+fn report_best(name: &str, ours: &[f64], simh: &[f64]) -> Result<()> {
+    let best = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let mut line = format!(
+        "{name} best of {} rounds: ours {:.1} MIPS",
+        ours.len(),
+        best(ours)
+    );
+    if !simh.is_empty() {
+        let mut ratios: Vec<f64> = ours.iter().zip(simh).map(|(o, s)| o / s).collect();
+        ratios.sort_by(f64::total_cmp);
+        let median = if ratios.len() % 2 == 1 {
+            ratios[ratios.len() / 2]
+        } else {
+            (ratios[ratios.len() / 2 - 1] + ratios[ratios.len() / 2]) / 2.0
+        };
+        line += &format!(
+            ", SIMH {:.1} MIPS, ours/SIMH = {:.2} (median of the rounds {median:.2})",
+            best(simh),
+            best(ours) / best(simh)
+        );
+    }
+    say(&line)
+}
+
 /// Runs loop workload `w` for about `total` instructions on our core.
 fn loop_bench(w: &Workload, total: u64) -> Figures {
     loop_bench_with(w, total, |m| m.run_until(u64::MAX))
@@ -276,11 +310,20 @@ pub fn main(args: BenchArgs) -> Result<()> {
         if !wanted(c) {
             continue;
         }
-        let f = loop_bench(w, args.instructions);
-        report(w.name, &f)?;
-        if let Some(simh) = &args.compare {
-            let s = simh_run(simh, w, outer_count(w, args.instructions), f.instructions)?;
-            report_simh(w.name, &f, &s)?;
+        let mut ours = Vec::new();
+        let mut simhs = Vec::new();
+        for _ in 0..args.rounds {
+            let f = loop_bench(w, args.instructions);
+            report(w.name, &f)?;
+            if let Some(simh) = &args.compare {
+                let s = simh_run(simh, w, outer_count(w, args.instructions), f.instructions)?;
+                report_simh(w.name, &f, &s)?;
+                simhs.push(s.mips());
+            }
+            ours.push(f.mips());
+        }
+        if args.rounds > 1 {
+            report_best(&w.name[..3], &ours, &simhs)?;
         }
     }
     let rom = args.testrom.clone().or_else(|| {

@@ -464,6 +464,37 @@ fn bench_compare_runs_simh_or_names_the_missing_program() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let s = text(&out.stdout);
     assert_eq!(s.matches("ours/SIMH = ").count(), 2, "{s}");
+    // Two rounds of (a), ours and SIMH's in turn, then the best of each.
+    let out = dvk(&[
+        "bench",
+        "--only",
+        "a",
+        "--instructions",
+        "2000000",
+        "--rounds",
+        "2",
+        "--compare",
+        "/usr/bin/pdp11",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert_eq!(s.matches("    SIMH (a)").count(), 2, "{s}");
+    let best = s
+        .lines()
+        .find(|l| l.starts_with("(a) best of 2 rounds: ours "))
+        .unwrap_or_else(|| panic!("no best-of line: {s}"));
+    assert!(
+        best.contains("ours/SIMH = ") && best.contains("(median of the rounds "),
+        "{best}"
+    );
+}
+
+#[test]
+fn bench_rounds_must_be_at_least_one() {
+    let out = dvk(&["bench", "--only", "a", "--rounds", "0"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("--rounds"), "{err}");
 }
 
 #[test]
