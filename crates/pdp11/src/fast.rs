@@ -30,7 +30,13 @@
 //! instruction, before this rework and after: `dvk bench` loop (a) 55.0 -> 42.0, loop (b)
 //! 70.4 -> 49.7, 791401 68.9 -> 57.8. Tried and dropped, being slower: a clock counting
 //! down to the limit, a two-byte table of handler and cost for the fast path, and a match
-//! over all 256 handler values without the mask.
+//! over all 256 handler values without the mask. Each exit writes the state back and
+//! returns by itself (`leave!`), rather than through a value the loop breaks with, so that
+//! the hot path carries nothing for a shared exit block: (a) 42.0 -> 38.0, (b) 49.7 ->
+//! 45.7, 791401 57.7 -> 53.7. Tried and dropped: the fetch, checks and dispatch as one
+//! block with the checks as conditional moves (40.0 on (a), but slower by the clock: the
+//! dispatch then waits on the clock's compare), and every handler with its own copy of
+//! the fetch and dispatch (48.5 on (a)).
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
@@ -1067,28 +1073,44 @@ fn run_fast<B: Bus>(
         io: false,
     };
     let mut n = st.instructions;
+    // Leaves the loop with the state written back: each exit on its own, so that the hot
+    // path carries no values for a shared exit.
+    macro_rules! leave {
+        ($outcome:expr) => {{
+            let outcome = $outcome;
+            *r = *f.r;
+            *st = State {
+                pc: f.pc,
+                ps: f.ps,
+                cycles: f.cycles,
+                instructions: n,
+                io: f.io,
+            };
+            return outcome;
+        }};
+    }
     // A handler's result: a fault leaves the loop.
     macro_rules! ok {
         ($e:expr) => {
             match $e {
                 Ok(v) => v,
-                Err(fault) => break Err(fault),
+                Err(fault) => leave!(Err(fault)),
             }
         };
     }
-    let outcome = loop {
+    loop {
         // Also true after an access to the I/O page (`Fast::limit`).
         if f.cycles >= f.limit {
-            break Ok(None);
+            leave!(Ok(None));
         }
         let pc = f.pc;
         if pc >= IO_PAGE {
-            break Ok(None);
+            leave!(Ok(None));
         }
         f.cycles += B::WAIT_STATES;
         let w = match f.bus.read_word(pc & !1, false, f.cycles) {
             Ok(w) => w,
-            Err(_) => break Err(Fault::Bus),
+            Err(_) => leave!(Err(Fault::Bus)),
         };
         f.pc = pc.wrapping_add(2);
         n += 1;
@@ -1101,8 +1123,8 @@ fn run_fast<B: Bus>(
         match e.kind & 0o177 {
             kind::GENERAL => match f.general(w, e) {
                 Ok(true) => {}
-                Ok(false) => break Ok(Some(w)),
-                Err(fault) => break Err(fault),
+                Ok(false) => leave!(Ok(Some(w))),
+                Err(fault) => leave!(Err(fault)),
             },
             1 => ok!(f.double(w, 0, false)),
             2 => ok!(f.double(w, 1, false)),
@@ -1205,21 +1227,11 @@ fn run_fast<B: Bus>(
             | 117 | 118 | 119 | 120 | 121 | 122 | 123 | 124 | 125 | 126 | 127 => {
                 match f.general(w, e) {
                     Ok(true) => {}
-                    Ok(false) => break Ok(Some(w)),
-                    Err(fault) => break Err(fault),
+                    Ok(false) => leave!(Ok(Some(w))),
+                    Err(fault) => leave!(Err(fault)),
                 }
             }
             128.. => unreachable!("the handler number is masked to seven bits"),
         }
-    };
-    let (pc, ps, cycles, io) = (f.pc, f.ps, f.cycles, f.io);
-    *r = regs;
-    *st = State {
-        pc,
-        ps,
-        cycles,
-        instructions: n,
-        io,
-    };
-    outcome
+    }
 }
