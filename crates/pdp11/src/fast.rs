@@ -38,6 +38,11 @@
 //! dispatch then waits on the clock's compare), and every handler with its own copy of
 //! the fetch and dispatch (48.5 on (a)).
 //!
+//! N and Z are kept as the result that set them (`Fast::nz`), not as PS bits: most
+//! instructions set them and few read them (the branches on N or Z test the result
+//! directly; MFPS, the condition-code operators and the way out put the PS together).
+//! (a) 38.0 -> 35.0, (b) 45.7 -> 43.7, 791401 53.7 -> 52.8.
+//!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
 //! in the same order with the same wait states and clock, and a bus error is handled by
@@ -47,7 +52,7 @@
 use crate::cpu::{Bus, BusError, Cpu, Fault, psw};
 use crate::decode::{Entry, Op};
 use crate::execute::{
-    add16, branch_taken, nz8, nz16, single_byte, single_word, sub8, sub16, word_op, word_op_index,
+    add16, branch_taken, single_byte, single_word, sub8, sub16, word_op, word_op_index,
 };
 use crate::timing;
 
@@ -150,42 +155,6 @@ pub(crate) mod kind {
         Op::Bcs,
     ];
 
-    /// For each branch condition, bit `NZVC` (the PS's low four bits as a number) is set
-    /// when the branch is taken with those flags.
-    pub const COND: [u16; 16] = {
-        let mut t = [0u16; 16];
-        let mut k = 0;
-        while k < 15 {
-            let mut f = 0;
-            while f < 16 {
-                let (n, z, v, c) = (f & 8 != 0, f & 4 != 0, f & 2 != 0, f & 1 != 0);
-                let taken = match k {
-                    0 => true,
-                    1 => !z,
-                    2 => z,
-                    3 => n == v,
-                    4 => n != v,
-                    5 => !z && n == v,
-                    6 => z || n != v,
-                    7 => !n,
-                    8 => n,
-                    9 => !c && !z,
-                    10 => c || z,
-                    11 => !v,
-                    12 => v,
-                    13 => !c,
-                    _ => c,
-                };
-                if taken {
-                    t[k] |= 1 << f;
-                }
-                f += 1;
-            }
-            k += 1;
-        }
-        t
-    };
-
     /// The [`crate::decode::Fast`] form of a word with handler `k` (its constants follow
     /// [`DOUBLE`]'s order from 1), or 0.
     #[inline(always)]
@@ -249,6 +218,24 @@ pub(crate) mod kind {
     }
 }
 
+/// A word result sign-extended: the [`Fast::nz`] it sets.
+#[inline(always)]
+fn w32(v: u16) -> u32 {
+    v as i16 as i32 as u32
+}
+
+/// A byte result sign-extended: the [`Fast::nz`] it sets.
+#[inline(always)]
+fn b32(v: u8) -> u32 {
+    v as i8 as i32 as u32
+}
+
+/// The [`Fast::nz`] of PS bits N and Z (`p`'s other bits ignored).
+#[inline(always)]
+fn nz_of(p: u16) -> u32 {
+    ((p & psw::N) as u32) << 28 | (p & psw::Z == 0) as u32
+}
+
 /// First address of the I/O page (USER space).
 const IO_PAGE: u16 = 0o160000;
 
@@ -270,7 +257,13 @@ struct Fast<'a, B: Bus> {
     /// R0-R6; element 7 is not used (the PC is `pc`).
     r: &'a mut [u16; 8],
     pc: u16,
+    /// The PS but N and Z, which are always clear here (they are `nz`).
     ps: u16,
+    /// N and Z, kept as the result that set them, sign-extended to 32 bits: N is bit 31, Z
+    /// is low 16 bits zero (see [`nz_of`]: N and Z set together is 0x80000000). Most
+    /// instructions set N and Z from a result and few read them, so that a result is
+    /// stored and not turned into two bits each time.
+    nz: u32,
     cycles: u64,
     /// The batch's cycle limit; 0 once an access touched the I/O page, so that the loop's
     /// one deadline check also ends the batch after that instruction.
@@ -462,9 +455,60 @@ impl<B: Bus> Fast<'_, B> {
         self.put_b(l, v)
     }
 
+    /// Sets the condition codes to `set` (N Z V C bits), keeping those of `mask_keep` (V or
+    /// C: N and Z are always set).
     #[inline(always)]
     fn flags(&mut self, mask_keep: u16, set: u16) {
-        self.ps = (self.ps & (mask_keep | !0o17)) | set;
+        debug_assert_eq!(mask_keep & (psw::N | psw::Z), 0);
+        self.nz = nz_of(set);
+        self.ps = (self.ps & (mask_keep | !0o3)) | (set & 0o3);
+    }
+
+    /// Sets N and Z from `nz` (a result sign-extended, [`w32`] or [`b32`]) and V and C to
+    /// `vc`, keeping the V or C bits of `keep`.
+    #[inline(always)]
+    fn cc(&mut self, keep: u16, nz: u32, vc: u16) {
+        self.nz = nz;
+        self.ps = (self.ps & (keep | !0o3)) | vc;
+    }
+
+    /// The whole PS.
+    #[inline(always)]
+    fn psw(&self) -> u16 {
+        self.ps | ((self.nz >> 31) as u16) << 3 | ((self.nz as u16 == 0) as u16) << 2
+    }
+
+    /// Sets the whole PS.
+    #[inline(always)]
+    fn set_psw(&mut self, p: u16) {
+        self.ps = p & !(psw::N | psw::Z);
+        self.nz = nz_of(p);
+    }
+
+    /// Whether branch condition `c` (the index in [`kind::BRANCHES`]) holds.
+    #[inline(always)]
+    fn taken(&self, c: u8) -> bool {
+        let n = (self.nz as i32) < 0;
+        let z = self.nz as u16 == 0;
+        let v = self.ps & psw::V != 0;
+        let carry = self.ps & psw::C != 0;
+        match c {
+            0 => true,
+            1 => !z,
+            2 => z,
+            3 => n == v,
+            4 => n != v,
+            5 => !z && n == v,
+            6 => z || n != v,
+            7 => !n,
+            8 => n,
+            9 => !carry && !z,
+            10 => carry || z,
+            11 => !v,
+            12 => v,
+            13 => !carry,
+            _ => carry,
+        }
     }
 
     #[inline(always)]
@@ -504,7 +548,7 @@ impl<B: Bus> Fast<'_, B> {
             } else {
                 self.r[dr] = s;
             }
-            self.flags(psw::C, nz16(s));
+            self.cc(psw::C, w32(s), 0);
             return Ok(());
         }
         let d = if dmem { self.rd_w(da)? } else { self.r[dr] };
@@ -512,11 +556,12 @@ impl<B: Bus> Fast<'_, B> {
         // slower with the shared helper's (Option, keep, flags) result.
         let (r, f, keep) = match i {
             1 => {
-                self.flags(0, sub16(s, d).1);
+                let (r, f) = sub16(s, d);
+                self.cc(0, w32(r), f & 0o3);
                 return Ok(());
             }
             2 => {
-                self.flags(psw::C, nz16(s & d));
+                self.cc(psw::C, w32(s & d), 0);
                 return Ok(());
             }
             3 => (d & !s, 0, psw::C),
@@ -527,7 +572,7 @@ impl<B: Bus> Fast<'_, B> {
             }
             _ => {
                 let (r, f) = sub16(d, s);
-                (r, f, 0)
+                (r, f & 0o3, 0)
             }
         };
         if dmem {
@@ -535,7 +580,7 @@ impl<B: Bus> Fast<'_, B> {
         } else {
             self.r[dr] = r;
         }
-        self.flags(keep, nz16(r) | f);
+        self.cc(keep, w32(r), f);
         Ok(())
     }
 
@@ -551,18 +596,18 @@ impl<B: Bus> Fast<'_, B> {
         match op {
             Op::Clr => {
                 self.put_w(l, 0)?;
-                self.flags(0, psw::Z);
+                self.cc(0, 0, 0);
             }
             Op::Tst => {
                 let d = self.get_w(l)?;
-                self.flags(0, nz16(d));
+                self.cc(0, w32(d), 0);
             }
             _ => {
                 let d = self.get_w(l)?;
                 let c_in = self.ps & psw::C;
                 let (r, vc) = single_word(op, d, c_in);
                 self.put_w(l, r)?;
-                self.flags(0, nz16(r) | vc);
+                self.cc(0, w32(r), vc);
             }
         }
         Ok(())
@@ -581,18 +626,18 @@ impl<B: Bus> Fast<'_, B> {
         match op {
             Op::Clrb => {
                 self.put_b_rmw(l, 0)?;
-                self.flags(0, psw::Z);
+                self.cc(0, 0, 0);
             }
             Op::Tstb => {
                 let d = self.get_b(l)?;
-                self.flags(0, nz8(d));
+                self.cc(0, b32(d), 0);
             }
             _ => {
                 let d = self.get_b(l)?;
                 let c_in = self.ps & psw::C;
                 let (r, vc) = single_byte(op, d, c_in);
                 self.put_b(l, r)?;
-                self.flags(0, nz8(r) | vc);
+                self.cc(0, b32(r), vc);
             }
         }
         Ok(())
@@ -628,21 +673,21 @@ impl<B: Bus> Fast<'_, B> {
                     Loc::Reg(r) => self.r[r] = s as i8 as i16 as u16,
                     Loc::Mem(_) => self.put_b_rmw(dl, s)?,
                 }
-                self.flags(psw::C, nz8(s));
+                self.cc(psw::C, b32(s), 0);
             }
             1 => {
                 let d = self.get_b(dl)?;
-                self.flags(0, sub8(s, d));
+                self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
             }
             2 => {
                 let d = self.get_b(dl)?;
-                self.flags(psw::C, nz8(s & d));
+                self.cc(psw::C, b32(s & d), 0);
             }
             _ => {
                 let d = self.get_b(dl)?;
                 let r = if i == 3 { d & !s } else { d | s };
                 self.put_b(dl, r)?;
-                self.flags(psw::C, nz8(r));
+                self.cc(psw::C, b32(r), 0);
             }
         }
         Ok(())
@@ -672,18 +717,19 @@ impl<B: Bus> Fast<'_, B> {
         };
         if i == 0 {
             self.put_w(dl, s)?;
-            self.flags(psw::C, nz16(s));
+            self.cc(psw::C, w32(s), 0);
             return Ok(());
         }
         let d = self.get_w(dl)?;
         // As in `double`: written out for the hot loop's sake.
         let (r, f, keep) = match i {
             1 => {
-                self.flags(0, sub16(s, d).1);
+                let (r, f) = sub16(s, d);
+                self.cc(0, w32(r), f & 0o3);
                 return Ok(());
             }
             2 => {
-                self.flags(psw::C, nz16(s & d));
+                self.cc(psw::C, w32(s & d), 0);
                 return Ok(());
             }
             3 => (d & !s, 0, psw::C),
@@ -694,11 +740,11 @@ impl<B: Bus> Fast<'_, B> {
             }
             _ => {
                 let (r, f) = sub16(d, s);
-                (r, f, 0)
+                (r, f & 0o3, 0)
             }
         };
         self.put_w(dl, r)?;
-        self.flags(keep, nz16(r) | f);
+        self.cc(keep, w32(r), f);
         Ok(())
     }
 
@@ -708,15 +754,16 @@ impl<B: Bus> Fast<'_, B> {
     /// hot handlers for them.
     #[inline(always)]
     fn general(&mut self, w: u16, e: Entry) -> R<bool> {
-        let (done, pc, ps, cycles, limit, io) = general_arm(
+        let (done, pc, ps, nz, cycles, limit, io) = general_arm(
             &mut *self.bus,
             &mut *self.r,
             w,
             e,
-            (self.pc, self.ps, self.cycles, self.limit, self.io),
+            (self.pc, self.ps, self.nz, self.cycles, self.limit, self.io),
         );
         self.pc = pc;
         self.ps = ps;
+        self.nz = nz;
         self.cycles = cycles;
         self.limit = limit;
         self.io = io;
@@ -741,7 +788,7 @@ impl<B: Bus> Fast<'_, B> {
                 };
                 let d = self.loc_w(dm, dr)?;
                 self.put_w(d, s)?;
-                self.flags(psw::C, nz16(s));
+                self.cc(psw::C, w32(s), 0);
             }
             Op::Cmp | Op::Bit | Op::Bic | Op::Bis | Op::Add | Op::Sub => {
                 let sl = self.loc_w(sm, sr)?;
@@ -762,7 +809,7 @@ impl<B: Bus> Fast<'_, B> {
                     Loc::Reg(r) => self.set(r, s as i8 as i16 as u16),
                     Loc::Mem(_) => self.put_b_rmw(dl, s)?,
                 }
-                self.flags(psw::C, nz8(s));
+                self.cc(psw::C, b32(s), 0);
             }
             Op::Cmpb | Op::Bitb => {
                 let sl = self.loc_b(sm, sr)?;
@@ -770,9 +817,9 @@ impl<B: Bus> Fast<'_, B> {
                 let dl = self.loc_b(dm, dr)?;
                 let d = self.get_b(dl)?;
                 if op == Op::Cmpb {
-                    self.flags(0, sub8(s, d));
+                    self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
                 } else {
-                    self.flags(psw::C, nz8(s & d));
+                    self.cc(psw::C, b32(s & d), 0);
                 }
             }
             Op::Bicb | Op::Bisb => {
@@ -782,17 +829,17 @@ impl<B: Bus> Fast<'_, B> {
                 let d = self.get_b(dl)?;
                 let r = if op == Op::Bicb { d & !s } else { d | s };
                 self.put_b(dl, r)?;
-                self.flags(psw::C, nz8(r));
+                self.cc(psw::C, b32(r), 0);
             }
             Op::Clr => {
                 let l = self.loc_w(dm, dr)?;
                 self.put_w(l, 0)?;
-                self.flags(0, psw::Z);
+                self.cc(0, 0, 0);
             }
             Op::Tst => {
                 let l = self.loc_w(dm, dr)?;
                 let d = self.get_w(l)?;
-                self.flags(0, nz16(d));
+                self.cc(0, w32(d), 0);
             }
             Op::Com
             | Op::Inc
@@ -809,30 +856,31 @@ impl<B: Bus> Fast<'_, B> {
                 let c_in = self.ps & psw::C;
                 let (r, vc) = single_word(op, d, c_in);
                 self.put_w(l, r)?;
-                self.flags(0, nz16(r) | vc);
+                self.cc(0, w32(r), vc);
             }
             Op::Swab => {
                 let l = self.loc_w(dm, dr)?;
                 let d = self.get_w(l)?;
                 let r = d.rotate_left(8);
                 self.put_w(l, r)?;
-                self.flags(0, nz8(r as u8));
+                self.cc(0, b32(r as u8), 0);
             }
             Op::Sxt => {
-                let n = self.ps & psw::N != 0;
+                // N unchanged, Z its complement: the result's own N and Z.
+                let r = if (self.nz as i32) < 0 { 0xffff } else { 0 };
                 let l = self.loc_w(dm, dr)?;
-                self.put_w(l, if n { 0xffff } else { 0 })?;
-                self.flags(psw::N | psw::C, if n { 0 } else { psw::Z });
+                self.put_w(l, r)?;
+                self.cc(psw::C, w32(r), 0);
             }
             Op::Clrb => {
                 let l = self.loc_b(dm, dr)?;
                 self.put_b_rmw(l, 0)?;
-                self.flags(0, psw::Z);
+                self.cc(0, 0, 0);
             }
             Op::Tstb => {
                 let l = self.loc_b(dm, dr)?;
                 let d = self.get_b(l)?;
-                self.flags(0, nz8(d));
+                self.cc(0, b32(d), 0);
             }
             Op::Comb
             | Op::Incb
@@ -849,16 +897,16 @@ impl<B: Bus> Fast<'_, B> {
                 let c_in = self.ps & psw::C;
                 let (r, vc) = single_byte(op, d, c_in);
                 self.put_b(l, r)?;
-                self.flags(0, nz8(r) | vc);
+                self.cc(0, b32(r), vc);
             }
             Op::Mfps => {
-                let v = self.ps as u8;
+                let v = self.psw() as u8;
                 let l = self.loc_b(dm, dr)?;
                 match l {
                     Loc::Reg(r) => self.set(r, v as i8 as i16 as u16),
                     Loc::Mem(_) => self.put_b_rmw(l, v)?,
                 }
-                self.flags(psw::C, nz8(v));
+                self.cc(psw::C, b32(v), 0);
             }
             Op::Xor => {
                 let s = self.reg(sr);
@@ -866,7 +914,7 @@ impl<B: Bus> Fast<'_, B> {
                 let d = self.get_w(l)?;
                 let r = d ^ s;
                 self.put_w(l, r)?;
-                self.flags(psw::C, nz16(r));
+                self.cc(psw::C, w32(r), 0);
             }
             Op::Sob => {
                 let v = self.reg(sr).wrapping_sub(1);
@@ -891,7 +939,7 @@ impl<B: Bus> Fast<'_, B> {
             | Op::Bgt
             | Op::Ble
             | Op::Bhi
-            | Op::Blos => self.branch(w, branch_taken(op, self.ps)),
+            | Op::Blos => self.branch(w, branch_taken(op, self.psw())),
             Op::Jmp => {
                 if dm == 0 {
                     return Err(Fault::Illegal);
@@ -926,11 +974,8 @@ impl<B: Bus> Fast<'_, B> {
             }
             Op::Ccc => {
                 let bits = w & 0o17;
-                if w & 0o20 != 0 {
-                    self.ps |= bits;
-                } else {
-                    self.ps &= !bits;
-                }
+                let p = self.psw();
+                self.set_psw(if w & 0o20 != 0 { p | bits } else { p & !bits });
             }
             _ => {
                 self.cycles -= e.cost as u64;
@@ -1010,27 +1055,28 @@ fn io_write_byte<B: Bus>(bus: &mut B, a: u16, v: u8, now: u64) -> Result<(), Bus
     bus.write_byte(a, v, false, now)
 }
 
-/// [`Fast::exec_general`] on the state `(pc, ps, cycles, limit, io)`; gives back its result
-/// and the new state.
+/// [`Fast::exec_general`] on the state `(pc, ps, nz, cycles, limit, io)`; gives back its
+/// result and the new state.
 #[inline(never)]
 fn general_arm<B: Bus>(
     bus: &mut B,
     r: &mut [u16; 8],
     w: u16,
     e: Entry,
-    (pc, ps, cycles, limit, io): (u16, u16, u64, u64, bool),
-) -> (R<bool>, u16, u16, u64, u64, bool) {
+    (pc, ps, nz, cycles, limit, io): (u16, u16, u32, u64, u64, bool),
+) -> (R<bool>, u16, u16, u32, u64, u64, bool) {
     let mut g = Fast {
         bus,
         r,
         pc,
         ps,
+        nz,
         cycles,
         limit,
         io,
     };
     let done = g.exec_general(w, e);
-    (done, g.pc, g.ps, g.cycles, g.limit, g.io)
+    (done, g.pc, g.ps, g.nz, g.cycles, g.limit, g.io)
 }
 
 /// The CPU state [`run_fast`] takes and gives back, besides the registers.
@@ -1067,7 +1113,8 @@ fn run_fast<B: Bus>(
         bus,
         r: &mut regs,
         pc: st.pc,
-        ps: st.ps,
+        ps: st.ps & !(psw::N | psw::Z),
+        nz: nz_of(st.ps),
         cycles: st.cycles,
         limit,
         io: false,
@@ -1081,7 +1128,7 @@ fn run_fast<B: Bus>(
             *r = *f.r;
             *st = State {
                 pc: f.pc,
-                ps: f.ps,
+                ps: f.psw(),
                 cycles: f.cycles,
                 instructions: n,
                 io: f.io,
@@ -1152,17 +1199,25 @@ fn run_fast<B: Bus>(
             }
             // Listed value by value (a range pattern would be tested apart from the jump
             // table).
-            k @ (16 | 17 | 18 | 19 | 20 | 21 | 22 | 23 | 24 | 25 | 26 | 27 | 28 | 29 | 30) => {
-                let taken = kind::COND[(k - kind::BRANCH) as usize] >> (f.ps & 0o17) & 1;
-                f.branch(w, taken != 0);
-            }
+            16 => f.branch(w, f.taken(0)),
+            17 => f.branch(w, f.taken(1)),
+            18 => f.branch(w, f.taken(2)),
+            19 => f.branch(w, f.taken(3)),
+            20 => f.branch(w, f.taken(4)),
+            21 => f.branch(w, f.taken(5)),
+            22 => f.branch(w, f.taken(6)),
+            23 => f.branch(w, f.taken(7)),
+            24 => f.branch(w, f.taken(8)),
+            25 => f.branch(w, f.taken(9)),
+            26 => f.branch(w, f.taken(10)),
+            27 => f.branch(w, f.taken(11)),
+            28 => f.branch(w, f.taken(12)),
+            29 => f.branch(w, f.taken(13)),
+            30 => f.branch(w, f.taken(14)),
             kind::CCC => {
                 let bits = w & 0o17;
-                if w & 0o20 != 0 {
-                    f.ps |= bits;
-                } else {
-                    f.ps &= !bits;
-                }
+                let p = f.psw();
+                f.set_psw(if w & 0o20 != 0 { p | bits } else { p & !bits });
             }
             33 => ok!(f.double_imm(w, 0)),
             34 => ok!(f.double_imm(w, 1)),

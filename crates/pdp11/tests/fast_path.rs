@@ -97,6 +97,9 @@ fn word() -> impl Strategy<Value = u16> {
         (0u16..0o100).prop_map(|n| 0o006400 | n),
         (0u16..0o100).prop_map(|dd| 0o106700 | dd),
         (0u16..0o100).prop_map(|dd| 0o074000 | dd),
+        // SWAB and SXT: flags from a byte of the result, and N read back.
+        (0u16..0o100).prop_map(|dd| 0o000300 | dd),
+        (0u16..0o100).prop_map(|dd| 0o006700 | dd),
     ];
     prop_oneof![
         4 => double,
