@@ -14,8 +14,8 @@
 //! The words it runs by itself are those with a handler (`kind`, chosen once per opcode in
 //! the decode table): the word double-operand instructions on `R`, `(R)` and `#n`, the
 //! byte double-operand ones (MOVB CMPB BITB BICB BISB) on the same, the word and byte
-//! single-operand ones on `R` and `(R)`, SOB, the branches, the condition-code operators,
-//! `JSR R,@#A` and RTS; any other mode goes through the general arm (this module's copy of
+//! single-operand ones on `R` and `(R)`, SOB (a handler per register), the branches, the
+//! condition-code operators, `JSR R,@#A` and RTS; any other mode goes through the general arm (this module's copy of
 //! the executor's operand flow, out of line).
 //!
 //! How the loop is kept short (each measured with cachegrind's host instruction count per
@@ -41,7 +41,8 @@
 //! N and Z are kept as the result that set them (`Fast::nz`), not as PS bits: most
 //! instructions set them and few read them (the branches on N or Z test the result
 //! directly; MFPS, the condition-code operators and the way out put the PS together).
-//! (a) 38.0 -> 35.0, (b) 45.7 -> 43.7, 791401 53.7 -> 52.8.
+//! (a) 38.0 -> 35.0, (b) 45.7 -> 43.7, 791401 53.7 -> 52.8. SOB with a handler per
+//! register: (a) 35.0 -> 33.5, (b) 43.7 -> 42.4.
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
@@ -68,7 +69,8 @@ pub(crate) mod kind {
     pub const RR: u8 = 1;
     /// The same with one or both operands `(R)`, R0-R6: `MEM + index`.
     pub const MEM: u8 = 8;
-    /// SOB on R0-R6.
+    /// SOB on R0; on R1-R6 [`SOB_R1`] and on: each register a handler of its own, so that
+    /// the counter's address is a constant.
     pub const SOB: u8 = 15;
     /// A conditional or unconditional branch: `BRANCH + condition` (see [`COND`]).
     pub const BRANCH: u8 = 16;
@@ -90,6 +92,8 @@ pub(crate) mod kind {
     /// Byte double-operand (MOVB CMPB BITB BICB BISB) with each operand `R` or `(R)` with
     /// R0-R6, or an immediate `#n`: `DOUBLE_B + index` (see [`DOUBLES_B`]).
     pub const DOUBLE_B: u8 = 65;
+    /// SOB on R1: `SOB_R1 + register - 1` for R1-R6.
+    pub const SOB_R1: u8 = 70;
 
     /// The byte single-operand instructions of [`SINGLE_B`], in index order.
     pub const SINGLES_B: [Op; 12] = [
@@ -210,7 +214,8 @@ pub(crate) mod kind {
             return BRANCH + i as u8;
         }
         match op {
-            Op::Sob if sr != 7 => SOB,
+            Op::Sob if sr == 0 => SOB,
+            Op::Sob if sr != 7 => SOB_R1 - 1 + sr as u8,
             Op::Ccc => CCC,
             Op::Rts => RTS,
             _ => GENERAL,
@@ -517,6 +522,18 @@ impl<B: Bus> Fast<'_, B> {
             let off = (w as u8 as i8 as i16 as u16).wrapping_mul(2);
             self.pc = self.pc.wrapping_add(off);
             self.cycles += timing::BRANCH_TAKEN_EXTRA as u64;
+        }
+    }
+
+    /// SOB on register `sr`.
+    #[inline(always)]
+    fn sob(&mut self, w: u16, sr: usize) {
+        let v = self.r[sr].wrapping_sub(1);
+        self.r[sr] = v;
+        if v != 0 {
+            self.pc = self.pc.wrapping_sub((w & 0o77) * 2);
+        } else {
+            self.cycles -= timing::SOB_EXIT_SAVES as u64;
         }
     }
 
@@ -1187,16 +1204,13 @@ fn run_fast<B: Bus>(
             12 => ok!(f.double(w, 4, true)),
             13 => ok!(f.double(w, 5, true)),
             14 => ok!(f.double(w, 6, true)),
-            kind::SOB => {
-                let sr = ((w >> 6) & 7) as usize;
-                let v = f.r[sr].wrapping_sub(1);
-                f.r[sr] = v;
-                if v != 0 {
-                    f.pc = f.pc.wrapping_sub((w & 0o77) * 2);
-                } else {
-                    f.cycles -= timing::SOB_EXIT_SAVES as u64;
-                }
-            }
+            kind::SOB => f.sob(w, 0),
+            70 => f.sob(w, 1),
+            71 => f.sob(w, 2),
+            72 => f.sob(w, 3),
+            73 => f.sob(w, 4),
+            74 => f.sob(w, 5),
+            75 => f.sob(w, 6),
             // Listed value by value (a range pattern would be tested apart from the jump
             // table).
             16 => f.branch(w, f.taken(0)),
@@ -1276,16 +1290,14 @@ fn run_fast<B: Bus>(
             69 => ok!(f.double_b(w, 4)),
             // No word has these: with every value of the mask listed, the jump table
             // needs no range check.
-            70 | 71 | 72 | 73 | 74 | 75 | 76 | 77 | 78 | 79 | 80 | 81 | 82 | 83 | 84 | 85 | 86
-            | 87 | 88 | 89 | 90 | 91 | 92 | 93 | 94 | 95 | 96 | 97 | 98 | 99 | 100 | 101 | 102
-            | 103 | 104 | 105 | 106 | 107 | 108 | 109 | 110 | 111 | 112 | 113 | 114 | 115 | 116
-            | 117 | 118 | 119 | 120 | 121 | 122 | 123 | 124 | 125 | 126 | 127 => {
-                match f.general(w, e) {
-                    Ok(true) => {}
-                    Ok(false) => leave!(Ok(Some(w))),
-                    Err(fault) => leave!(Err(fault)),
-                }
-            }
+            76 | 77 | 78 | 79 | 80 | 81 | 82 | 83 | 84 | 85 | 86 | 87 | 88 | 89 | 90 | 91 | 92
+            | 93 | 94 | 95 | 96 | 97 | 98 | 99 | 100 | 101 | 102 | 103 | 104 | 105 | 106 | 107
+            | 108 | 109 | 110 | 111 | 112 | 113 | 114 | 115 | 116 | 117 | 118 | 119 | 120 | 121
+            | 122 | 123 | 124 | 125 | 126 | 127 => match f.general(w, e) {
+                Ok(true) => {}
+                Ok(false) => leave!(Ok(Some(w))),
+                Err(fault) => leave!(Err(fault)),
+            },
             128.. => unreachable!("the handler number is masked to seven bits"),
         }
     }
