@@ -12,11 +12,12 @@
 //! `execute`) with the locals written back first.
 //!
 //! The words it runs by itself are those with a handler (`kind`, chosen once per opcode in
-//! the decode table): the word double-operand instructions on `R`, `(R)` and `#n`, the
-//! byte double-operand ones (MOVB CMPB BITB BICB BISB) on the same, the word and byte
-//! single-operand ones on `R` and `(R)`, SOB (a handler per register), the branches, the
-//! condition-code operators, `JSR R,@#A` and RTS; any other mode goes through the general arm (this module's copy of
-//! the executor's operand flow, out of line).
+//! the decode table): the word double-operand instructions on `R` (a handler per operation
+//! and destination register), `(R)` and `#n`, the byte double-operand ones (MOVB CMPB BITB
+//! BICB BISB) on the same, the word and byte single-operand ones on `R` and `(R)`, SOB (a
+//! handler per register), the branches, the condition-code operators, `JSR R,@#A` and RTS;
+//! any other mode goes through the general arm (this module's copy of the executor's
+//! operand flow, out of line).
 //!
 //! How the loop is kept short (each measured with cachegrind's host instruction count per
 //! guest instruction, which the host load does not disturb): the loop is a function of its
@@ -42,7 +43,8 @@
 //! instructions set them and few read them (the branches on N or Z test the result
 //! directly; MFPS, the condition-code operators and the way out put the PS together).
 //! (a) 38.0 -> 35.0, (b) 45.7 -> 43.7, 791401 53.7 -> 52.8. SOB with a handler per
-//! register: (a) 35.0 -> 33.5, (b) 43.7 -> 42.4.
+//! register: (a) 35.0 -> 33.5, (b) 43.7 -> 42.4. The register-register double-operand
+//! forms with a handler per destination register: (a) 33.5 -> 32.5.
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
@@ -64,9 +66,10 @@ pub(crate) mod kind {
 
     /// The fast path's general match (any mode; may hand the word to the executor).
     pub const GENERAL: u8 = 0;
-    /// Word double-operand, both operands R0-R6 in mode 0: `RR + index` (MOV CMP BIT BIC
-    /// BIS ADD SUB).
-    pub const RR: u8 = 1;
+    /// Word double-operand, both operands R0-R6 in mode 0: `RR + 7 * index + destination`
+    /// (index in [`DOUBLE`]: MOV CMP BIT BIC BIS ADD SUB), each destination register a
+    /// handler of its own, so that its address is a constant.
+    pub const RR: u8 = 76;
     /// The same with one or both operands `(R)`, R0-R6: `MEM + index`.
     pub const MEM: u8 = 8;
     /// SOB on R0; on R1-R6 [`SOB_R1`] and on: each register a handler of its own, so that
@@ -164,7 +167,7 @@ pub(crate) mod kind {
     #[inline(always)]
     pub fn fast_form(k: u8) -> u8 {
         match k {
-            RR..MEM => k - RR + 1,
+            RR..=124 => (k - RR) / 7 + 1,
             MEM..SOB => k - MEM + 1,
             _ => 0,
         }
@@ -179,7 +182,11 @@ pub(crate) mod kind {
             && sr != 7
             && dr != 7
         {
-            return if sm == 0 && dm == 0 { RR } else { MEM } + i as u8;
+            return if sm == 0 && dm == 0 {
+                RR + 7 * i as u8 + dr as u8
+            } else {
+                MEM + i as u8
+            };
         }
         // R or (R) with R0-R6, or #n.
         let simple = |m: u16, r: u16| m <= 1 && r != 7 || m == 2 && r == 7;
@@ -548,9 +555,8 @@ impl<B: Bus> Fast<'_, B> {
     /// A word double-operand instruction (`kind::DOUBLE[i]`) on R0-R6, each operand in
     /// mode 0 or 1 (the executor's `fast_double`); `mem` false: both in mode 0.
     #[inline(always)]
-    fn double(&mut self, w: u16, i: u8, mem: bool) -> R<()> {
+    fn double(&mut self, w: u16, i: u8, mem: bool, dr: usize) -> R<()> {
         let sr = ((w >> 6) & 7) as usize;
-        let dr = (w & 7) as usize;
         let s = if !mem || w & 0o7000 == 0 {
             self.r[sr]
         } else {
@@ -1190,20 +1196,13 @@ fn run_fast<B: Bus>(
                 Ok(false) => leave!(Ok(Some(w))),
                 Err(fault) => leave!(Err(fault)),
             },
-            1 => ok!(f.double(w, 0, false)),
-            2 => ok!(f.double(w, 1, false)),
-            3 => ok!(f.double(w, 2, false)),
-            4 => ok!(f.double(w, 3, false)),
-            5 => ok!(f.double(w, 4, false)),
-            6 => ok!(f.double(w, 5, false)),
-            7 => ok!(f.double(w, 6, false)),
-            8 => ok!(f.double(w, 0, true)),
-            9 => ok!(f.double(w, 1, true)),
-            10 => ok!(f.double(w, 2, true)),
-            11 => ok!(f.double(w, 3, true)),
-            12 => ok!(f.double(w, 4, true)),
-            13 => ok!(f.double(w, 5, true)),
-            14 => ok!(f.double(w, 6, true)),
+            8 => ok!(f.double(w, 0, true, (w & 7) as usize)),
+            9 => ok!(f.double(w, 1, true, (w & 7) as usize)),
+            10 => ok!(f.double(w, 2, true, (w & 7) as usize)),
+            11 => ok!(f.double(w, 3, true, (w & 7) as usize)),
+            12 => ok!(f.double(w, 4, true, (w & 7) as usize)),
+            13 => ok!(f.double(w, 5, true, (w & 7) as usize)),
+            14 => ok!(f.double(w, 6, true, (w & 7) as usize)),
             kind::SOB => f.sob(w, 0),
             70 => f.sob(w, 1),
             71 => f.sob(w, 2),
@@ -1288,12 +1287,58 @@ fn run_fast<B: Bus>(
             67 => ok!(f.double_b(w, 2)),
             68 => ok!(f.double_b(w, 3)),
             69 => ok!(f.double_b(w, 4)),
+            76 => ok!(f.double(w, 0, false, 0)),
+            77 => ok!(f.double(w, 0, false, 1)),
+            78 => ok!(f.double(w, 0, false, 2)),
+            79 => ok!(f.double(w, 0, false, 3)),
+            80 => ok!(f.double(w, 0, false, 4)),
+            81 => ok!(f.double(w, 0, false, 5)),
+            82 => ok!(f.double(w, 0, false, 6)),
+            83 => ok!(f.double(w, 1, false, 0)),
+            84 => ok!(f.double(w, 1, false, 1)),
+            85 => ok!(f.double(w, 1, false, 2)),
+            86 => ok!(f.double(w, 1, false, 3)),
+            87 => ok!(f.double(w, 1, false, 4)),
+            88 => ok!(f.double(w, 1, false, 5)),
+            89 => ok!(f.double(w, 1, false, 6)),
+            90 => ok!(f.double(w, 2, false, 0)),
+            91 => ok!(f.double(w, 2, false, 1)),
+            92 => ok!(f.double(w, 2, false, 2)),
+            93 => ok!(f.double(w, 2, false, 3)),
+            94 => ok!(f.double(w, 2, false, 4)),
+            95 => ok!(f.double(w, 2, false, 5)),
+            96 => ok!(f.double(w, 2, false, 6)),
+            97 => ok!(f.double(w, 3, false, 0)),
+            98 => ok!(f.double(w, 3, false, 1)),
+            99 => ok!(f.double(w, 3, false, 2)),
+            100 => ok!(f.double(w, 3, false, 3)),
+            101 => ok!(f.double(w, 3, false, 4)),
+            102 => ok!(f.double(w, 3, false, 5)),
+            103 => ok!(f.double(w, 3, false, 6)),
+            104 => ok!(f.double(w, 4, false, 0)),
+            105 => ok!(f.double(w, 4, false, 1)),
+            106 => ok!(f.double(w, 4, false, 2)),
+            107 => ok!(f.double(w, 4, false, 3)),
+            108 => ok!(f.double(w, 4, false, 4)),
+            109 => ok!(f.double(w, 4, false, 5)),
+            110 => ok!(f.double(w, 4, false, 6)),
+            111 => ok!(f.double(w, 5, false, 0)),
+            112 => ok!(f.double(w, 5, false, 1)),
+            113 => ok!(f.double(w, 5, false, 2)),
+            114 => ok!(f.double(w, 5, false, 3)),
+            115 => ok!(f.double(w, 5, false, 4)),
+            116 => ok!(f.double(w, 5, false, 5)),
+            117 => ok!(f.double(w, 5, false, 6)),
+            118 => ok!(f.double(w, 6, false, 0)),
+            119 => ok!(f.double(w, 6, false, 1)),
+            120 => ok!(f.double(w, 6, false, 2)),
+            121 => ok!(f.double(w, 6, false, 3)),
+            122 => ok!(f.double(w, 6, false, 4)),
+            123 => ok!(f.double(w, 6, false, 5)),
+            124 => ok!(f.double(w, 6, false, 6)),
             // No word has these: with every value of the mask listed, the jump table
             // needs no range check.
-            76 | 77 | 78 | 79 | 80 | 81 | 82 | 83 | 84 | 85 | 86 | 87 | 88 | 89 | 90 | 91 | 92
-            | 93 | 94 | 95 | 96 | 97 | 98 | 99 | 100 | 101 | 102 | 103 | 104 | 105 | 106 | 107
-            | 108 | 109 | 110 | 111 | 112 | 113 | 114 | 115 | 116 | 117 | 118 | 119 | 120 | 121
-            | 122 | 123 | 124 | 125 | 126 | 127 => match f.general(w, e) {
+            1 | 2 | 3 | 4 | 5 | 6 | 7 | 125 | 126 | 127 => match f.general(w, e) {
                 Ok(true) => {}
                 Ok(false) => leave!(Ok(Some(w))),
                 Err(fault) => leave!(Err(fault)),
