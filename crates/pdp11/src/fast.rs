@@ -44,7 +44,16 @@
 //! directly; MFPS, the condition-code operators and the way out put the PS together).
 //! (a) 38.0 -> 35.0, (b) 45.7 -> 43.7, 791401 53.7 -> 52.8. SOB with a handler per
 //! register: (a) 35.0 -> 33.5, (b) 43.7 -> 42.4. The register-register double-operand
-//! forms with a handler per destination register: (a) 33.5 -> 32.5.
+//! forms with a handler per destination register: (a) 33.5 -> 32.5. The `(R)` forms apart
+//! by which operand is in memory (source alone, or destination): (b) 42.4 -> 37.1.
+//!
+//! Host instructions are not the whole story on the development machine: the same count
+//! ran up to 2.7 times slower with the registers stored beside the RAM (the board's RAM
+//! held inline, on the stack in `dvk bench`), with the PC held in 32 bits, and with the end
+//! checks as conditional moves; and code the loops do not run moved their speed by up to
+//! 11 % by moving the hot handlers. The workspace's .cargo/config.toml therefore starts
+//! every jump target on a 32-byte boundary, and each change here was kept only if `dvk
+//! bench`, run in turn with the build before it, was faster too.
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
@@ -70,8 +79,11 @@ pub(crate) mod kind {
     /// (index in [`DOUBLE`]: MOV CMP BIT BIC BIS ADD SUB), each destination register a
     /// handler of its own, so that its address is a constant.
     pub const RR: u8 = 76;
-    /// The same with one or both operands `(R)`, R0-R6: `MEM + index`.
+    /// The same with the destination `(R)` and the source `R` or `(R)`, R0-R6: `MEM +
+    /// index`.
     pub const MEM: u8 = 8;
+    /// The same with the source `(R)` and the destination `R`: `MEM_SRC + index`.
+    pub const MEM_SRC: u8 = 1;
     /// SOB on R0; on R1-R6 [`SOB_R1`] and on: each register a handler of its own, so that
     /// the counter's address is a constant.
     pub const SOB: u8 = 15;
@@ -168,6 +180,7 @@ pub(crate) mod kind {
     pub fn fast_form(k: u8) -> u8 {
         match k {
             RR..=124 => (k - RR) / 7 + 1,
+            MEM_SRC..MEM => k - MEM_SRC + 1,
             MEM..SOB => k - MEM + 1,
             _ => 0,
         }
@@ -185,7 +198,7 @@ pub(crate) mod kind {
             return if sm == 0 && dm == 0 {
                 RR + 7 * i as u8 + dr as u8
             } else {
-                MEM + i as u8
+                (if dm == 0 { MEM_SRC } else { MEM }) + i as u8
             };
         }
         // R or (R) with R0-R6, or #n.
@@ -252,6 +265,17 @@ fn nz_of(p: u16) -> u32 {
 const IO_PAGE: u16 = 0o160000;
 
 type R<T> = Result<T, Fault>;
+
+/// Which operands of a [`Fast::double`] form are `(R)`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Mem {
+    /// Neither.
+    None,
+    /// The source alone.
+    Src,
+    /// The destination, and the source if its mode says so.
+    Dst,
+}
 
 /// An operand location: a register or a memory address.
 #[derive(Clone, Copy)]
@@ -555,15 +579,20 @@ impl<B: Bus> Fast<'_, B> {
     /// A word double-operand instruction (`kind::DOUBLE[i]`) on R0-R6, each operand in
     /// mode 0 or 1 (the executor's `fast_double`); `mem` false: both in mode 0.
     #[inline(always)]
-    fn double(&mut self, w: u16, i: u8, mem: bool, dr: usize) -> R<()> {
+    fn double(&mut self, w: u16, i: u8, mem: Mem, dr: usize) -> R<()> {
         let sr = ((w >> 6) & 7) as usize;
-        let s = if !mem || w & 0o7000 == 0 {
-            self.r[sr]
-        } else {
+        let smem = match mem {
+            Mem::None => false,
+            Mem::Src => true,
+            Mem::Dst => w & 0o7000 != 0,
+        };
+        let s = if smem {
             let a = self.r[sr];
             self.rd_w(a)?
+        } else {
+            self.r[sr]
         };
-        let dmem = mem && w & 0o70 != 0;
+        let dmem = mem == Mem::Dst;
         let da = self.r[dr];
         if i == 0 {
             if dmem {
@@ -1196,13 +1225,20 @@ fn run_fast<B: Bus>(
                 Ok(false) => leave!(Ok(Some(w))),
                 Err(fault) => leave!(Err(fault)),
             },
-            8 => ok!(f.double(w, 0, true, (w & 7) as usize)),
-            9 => ok!(f.double(w, 1, true, (w & 7) as usize)),
-            10 => ok!(f.double(w, 2, true, (w & 7) as usize)),
-            11 => ok!(f.double(w, 3, true, (w & 7) as usize)),
-            12 => ok!(f.double(w, 4, true, (w & 7) as usize)),
-            13 => ok!(f.double(w, 5, true, (w & 7) as usize)),
-            14 => ok!(f.double(w, 6, true, (w & 7) as usize)),
+            1 => ok!(f.double(w, 0, Mem::Src, (w & 7) as usize)),
+            2 => ok!(f.double(w, 1, Mem::Src, (w & 7) as usize)),
+            3 => ok!(f.double(w, 2, Mem::Src, (w & 7) as usize)),
+            4 => ok!(f.double(w, 3, Mem::Src, (w & 7) as usize)),
+            5 => ok!(f.double(w, 4, Mem::Src, (w & 7) as usize)),
+            6 => ok!(f.double(w, 5, Mem::Src, (w & 7) as usize)),
+            7 => ok!(f.double(w, 6, Mem::Src, (w & 7) as usize)),
+            8 => ok!(f.double(w, 0, Mem::Dst, (w & 7) as usize)),
+            9 => ok!(f.double(w, 1, Mem::Dst, (w & 7) as usize)),
+            10 => ok!(f.double(w, 2, Mem::Dst, (w & 7) as usize)),
+            11 => ok!(f.double(w, 3, Mem::Dst, (w & 7) as usize)),
+            12 => ok!(f.double(w, 4, Mem::Dst, (w & 7) as usize)),
+            13 => ok!(f.double(w, 5, Mem::Dst, (w & 7) as usize)),
+            14 => ok!(f.double(w, 6, Mem::Dst, (w & 7) as usize)),
             kind::SOB => f.sob(w, 0),
             70 => f.sob(w, 1),
             71 => f.sob(w, 2),
@@ -1287,58 +1323,58 @@ fn run_fast<B: Bus>(
             67 => ok!(f.double_b(w, 2)),
             68 => ok!(f.double_b(w, 3)),
             69 => ok!(f.double_b(w, 4)),
-            76 => ok!(f.double(w, 0, false, 0)),
-            77 => ok!(f.double(w, 0, false, 1)),
-            78 => ok!(f.double(w, 0, false, 2)),
-            79 => ok!(f.double(w, 0, false, 3)),
-            80 => ok!(f.double(w, 0, false, 4)),
-            81 => ok!(f.double(w, 0, false, 5)),
-            82 => ok!(f.double(w, 0, false, 6)),
-            83 => ok!(f.double(w, 1, false, 0)),
-            84 => ok!(f.double(w, 1, false, 1)),
-            85 => ok!(f.double(w, 1, false, 2)),
-            86 => ok!(f.double(w, 1, false, 3)),
-            87 => ok!(f.double(w, 1, false, 4)),
-            88 => ok!(f.double(w, 1, false, 5)),
-            89 => ok!(f.double(w, 1, false, 6)),
-            90 => ok!(f.double(w, 2, false, 0)),
-            91 => ok!(f.double(w, 2, false, 1)),
-            92 => ok!(f.double(w, 2, false, 2)),
-            93 => ok!(f.double(w, 2, false, 3)),
-            94 => ok!(f.double(w, 2, false, 4)),
-            95 => ok!(f.double(w, 2, false, 5)),
-            96 => ok!(f.double(w, 2, false, 6)),
-            97 => ok!(f.double(w, 3, false, 0)),
-            98 => ok!(f.double(w, 3, false, 1)),
-            99 => ok!(f.double(w, 3, false, 2)),
-            100 => ok!(f.double(w, 3, false, 3)),
-            101 => ok!(f.double(w, 3, false, 4)),
-            102 => ok!(f.double(w, 3, false, 5)),
-            103 => ok!(f.double(w, 3, false, 6)),
-            104 => ok!(f.double(w, 4, false, 0)),
-            105 => ok!(f.double(w, 4, false, 1)),
-            106 => ok!(f.double(w, 4, false, 2)),
-            107 => ok!(f.double(w, 4, false, 3)),
-            108 => ok!(f.double(w, 4, false, 4)),
-            109 => ok!(f.double(w, 4, false, 5)),
-            110 => ok!(f.double(w, 4, false, 6)),
-            111 => ok!(f.double(w, 5, false, 0)),
-            112 => ok!(f.double(w, 5, false, 1)),
-            113 => ok!(f.double(w, 5, false, 2)),
-            114 => ok!(f.double(w, 5, false, 3)),
-            115 => ok!(f.double(w, 5, false, 4)),
-            116 => ok!(f.double(w, 5, false, 5)),
-            117 => ok!(f.double(w, 5, false, 6)),
-            118 => ok!(f.double(w, 6, false, 0)),
-            119 => ok!(f.double(w, 6, false, 1)),
-            120 => ok!(f.double(w, 6, false, 2)),
-            121 => ok!(f.double(w, 6, false, 3)),
-            122 => ok!(f.double(w, 6, false, 4)),
-            123 => ok!(f.double(w, 6, false, 5)),
-            124 => ok!(f.double(w, 6, false, 6)),
+            76 => ok!(f.double(w, 0, Mem::None, 0)),
+            77 => ok!(f.double(w, 0, Mem::None, 1)),
+            78 => ok!(f.double(w, 0, Mem::None, 2)),
+            79 => ok!(f.double(w, 0, Mem::None, 3)),
+            80 => ok!(f.double(w, 0, Mem::None, 4)),
+            81 => ok!(f.double(w, 0, Mem::None, 5)),
+            82 => ok!(f.double(w, 0, Mem::None, 6)),
+            83 => ok!(f.double(w, 1, Mem::None, 0)),
+            84 => ok!(f.double(w, 1, Mem::None, 1)),
+            85 => ok!(f.double(w, 1, Mem::None, 2)),
+            86 => ok!(f.double(w, 1, Mem::None, 3)),
+            87 => ok!(f.double(w, 1, Mem::None, 4)),
+            88 => ok!(f.double(w, 1, Mem::None, 5)),
+            89 => ok!(f.double(w, 1, Mem::None, 6)),
+            90 => ok!(f.double(w, 2, Mem::None, 0)),
+            91 => ok!(f.double(w, 2, Mem::None, 1)),
+            92 => ok!(f.double(w, 2, Mem::None, 2)),
+            93 => ok!(f.double(w, 2, Mem::None, 3)),
+            94 => ok!(f.double(w, 2, Mem::None, 4)),
+            95 => ok!(f.double(w, 2, Mem::None, 5)),
+            96 => ok!(f.double(w, 2, Mem::None, 6)),
+            97 => ok!(f.double(w, 3, Mem::None, 0)),
+            98 => ok!(f.double(w, 3, Mem::None, 1)),
+            99 => ok!(f.double(w, 3, Mem::None, 2)),
+            100 => ok!(f.double(w, 3, Mem::None, 3)),
+            101 => ok!(f.double(w, 3, Mem::None, 4)),
+            102 => ok!(f.double(w, 3, Mem::None, 5)),
+            103 => ok!(f.double(w, 3, Mem::None, 6)),
+            104 => ok!(f.double(w, 4, Mem::None, 0)),
+            105 => ok!(f.double(w, 4, Mem::None, 1)),
+            106 => ok!(f.double(w, 4, Mem::None, 2)),
+            107 => ok!(f.double(w, 4, Mem::None, 3)),
+            108 => ok!(f.double(w, 4, Mem::None, 4)),
+            109 => ok!(f.double(w, 4, Mem::None, 5)),
+            110 => ok!(f.double(w, 4, Mem::None, 6)),
+            111 => ok!(f.double(w, 5, Mem::None, 0)),
+            112 => ok!(f.double(w, 5, Mem::None, 1)),
+            113 => ok!(f.double(w, 5, Mem::None, 2)),
+            114 => ok!(f.double(w, 5, Mem::None, 3)),
+            115 => ok!(f.double(w, 5, Mem::None, 4)),
+            116 => ok!(f.double(w, 5, Mem::None, 5)),
+            117 => ok!(f.double(w, 5, Mem::None, 6)),
+            118 => ok!(f.double(w, 6, Mem::None, 0)),
+            119 => ok!(f.double(w, 6, Mem::None, 1)),
+            120 => ok!(f.double(w, 6, Mem::None, 2)),
+            121 => ok!(f.double(w, 6, Mem::None, 3)),
+            122 => ok!(f.double(w, 6, Mem::None, 4)),
+            123 => ok!(f.double(w, 6, Mem::None, 5)),
+            124 => ok!(f.double(w, 6, Mem::None, 6)),
             // No word has these: with every value of the mask listed, the jump table
             // needs no range check.
-            1 | 2 | 3 | 4 | 5 | 6 | 7 | 125 | 126 | 127 => match f.general(w, e) {
+            125 | 126 | 127 => match f.general(w, e) {
                 Ok(true) => {}
                 Ok(false) => leave!(Ok(Some(w))),
                 Err(fault) => leave!(Err(fault)),
