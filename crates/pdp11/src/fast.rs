@@ -47,13 +47,14 @@
 //! forms with a handler per destination register: (a) 33.5 -> 32.5. The `(R)` forms apart
 //! by which operand is in memory (source alone, or destination): (b) 42.4 -> 37.1.
 //!
-//! Host instructions are not the whole story on the development machine: the same count
-//! ran up to 2.7 times slower with the registers stored beside the RAM (the board's RAM
-//! held inline, on the stack in `dvk bench`), with the PC held in 32 bits, and with the end
-//! checks as conditional moves; and code the loops do not run moved their speed by up to
-//! 11 % by moving the hot handlers. The workspace's .cargo/config.toml therefore starts
-//! every jump target on a 32-byte boundary, and each change here was kept only if `dvk
-//! bench`, run in turn with the build before it, was faster too.
+//! Host instructions are not the whole story on the development machine: builds with
+//! fewer of them ran up to 2.7 times slower, with the board's RAM held inline rather than
+//! boxed, with the PC held in 32 bits, and with the end checks as conditional moves (the
+//! causes not found: the machine has no performance counters); and code the loops do not
+//! run moved their speed by up to 11 % by moving the hot handlers. The workspace's
+//! .cargo/config.toml therefore starts every jump target on a 32-byte boundary, and each
+//! change here was kept only if `dvk bench`, run in turn with the build before it, was
+//! faster too.
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the flags,
 //! the decode table's cost is charged once per instruction, the same bus transfers happen
