@@ -19,6 +19,7 @@
 //! line of the best round of each (the most MIPS) and their ratio, with the median of the
 //! rounds' ratios beside it: a shared host's speed drifts by a quarter within a minute, and
 //! the best of several alternating rounds is what each program can do when nothing slows it.
+//! With `--compare` the default is 3 rounds, without it 1.
 
 use anyhow::Result;
 use clap::Args;
@@ -46,9 +47,9 @@ pub struct BenchArgs {
     #[arg(long, value_name = "LETTERS", value_parser = parse_only)]
     only: Option<String>,
     /// Rounds of (a) and (b), ours and SIMH's in turn, reported each and as the best round
-    /// of each.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
-    rounds: u32,
+    /// of each [default: 3 with --compare, else 1].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100))]
+    rounds: Option<u32>,
 }
 
 /// `--only`: one or more of the workload letters a-e.
@@ -312,7 +313,10 @@ pub fn main(args: BenchArgs) -> Result<()> {
         }
         let mut ours = Vec::new();
         let mut simhs = Vec::new();
-        for _ in 0..args.rounds {
+        let rounds = args
+            .rounds
+            .unwrap_or(if args.compare.is_some() { 3 } else { 1 });
+        for _ in 0..rounds {
             let f = loop_bench(w, args.instructions);
             report(w.name, &f)?;
             if let Some(simh) = &args.compare {
@@ -322,7 +326,7 @@ pub fn main(args: BenchArgs) -> Result<()> {
             }
             ours.push(f.mips());
         }
-        if args.rounds > 1 {
+        if rounds > 1 {
             report_best(&w.name[..3], &ours, &simhs)?;
         }
     }

@@ -458,30 +458,32 @@ fn bench_compare_runs_simh_or_names_the_missing_program() {
         "2000000",
         "--passes",
         "0",
+        "--rounds",
+        "1",
         "--compare",
         "/usr/bin/pdp11",
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let s = text(&out.stdout);
     assert_eq!(s.matches("ours/SIMH = ").count(), 2, "{s}");
-    // Two rounds of (a), ours and SIMH's in turn, then the best of each.
+    assert!(!s.contains("best of"), "one round has no best-of line: {s}");
+    // With --compare, three rounds of (a) by default, ours and SIMH's in turn, then the best
+    // of each.
     let out = dvk(&[
         "bench",
         "--only",
         "a",
         "--instructions",
         "2000000",
-        "--rounds",
-        "2",
         "--compare",
         "/usr/bin/pdp11",
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let s = text(&out.stdout);
-    assert_eq!(s.matches("    SIMH (a)").count(), 2, "{s}");
+    assert_eq!(s.matches("    SIMH (a)").count(), 3, "{s}");
     let best = s
         .lines()
-        .find(|l| l.starts_with("(a) best of 2 rounds: ours "))
+        .find(|l| l.starts_with("(a) best of 3 rounds: ours "))
         .unwrap_or_else(|| panic!("no best-of line: {s}"));
     assert!(
         best.contains("ours/SIMH = ") && best.contains("(median of the rounds "),
