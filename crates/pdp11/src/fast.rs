@@ -40,8 +40,8 @@
 //! the fetch and dispatch (48.5 on (a)).
 //!
 //! N and Z are kept as the result that set them (`Fast::nz`), not as PS bits: most
-//! instructions set them and few read them (the branches on N or Z test the result
-//! directly; MFPS, the condition-code operators and the way out put the PS together).
+//! instructions set them and few read them (the branches, MFPS, the condition-code
+//! operators and the way out put the PS together).
 //! (a) 38.0 -> 35.0, (b) 45.7 -> 43.7, 791401 53.7 -> 52.8. SOB with a handler per
 //! register: (a) 35.0 -> 33.5, (b) 43.7 -> 42.4. The register-register double-operand
 //! forms with a handler per destination register: (a) 33.5 -> 32.5. The `(R)` forms apart
@@ -174,6 +174,42 @@ pub(crate) mod kind {
         Op::Bcc,
         Op::Bcs,
     ];
+
+    /// For each branch condition, bit `NZVC` (the PS's low four bits as a number) is set
+    /// when the branch is taken with those flags.
+    pub const COND: [u16; 16] = {
+        let mut t = [0u16; 16];
+        let mut k = 0;
+        while k < 15 {
+            let mut f = 0;
+            while f < 16 {
+                let (n, z, v, c) = (f & 8 != 0, f & 4 != 0, f & 2 != 0, f & 1 != 0);
+                let taken = match k {
+                    0 => true,
+                    1 => !z,
+                    2 => z,
+                    3 => n == v,
+                    4 => n != v,
+                    5 => !z && n == v,
+                    6 => z || n != v,
+                    7 => !n,
+                    8 => n,
+                    9 => !c && !z,
+                    10 => c || z,
+                    11 => !v,
+                    12 => v,
+                    13 => !c,
+                    _ => c,
+                };
+                if taken {
+                    t[k] |= 1 << f;
+                }
+                f += 1;
+            }
+            k += 1;
+        }
+        t
+    };
 
     /// The [`crate::decode::Fast`] form of a word with handler `k` (its constants follow
     /// [`DOUBLE`]'s order from 1), or 0.
@@ -522,30 +558,11 @@ impl<B: Bus> Fast<'_, B> {
         self.nz = nz_of(p);
     }
 
-    /// Whether branch condition `c` (the index in [`kind::BRANCHES`]) holds.
+    /// Whether branch condition `c` (the index in [`kind::BRANCHES`]) holds: looked up by
+    /// the condition codes as a number, without a branch of its own.
     #[inline(always)]
     fn taken(&self, c: u8) -> bool {
-        let n = (self.nz as i32) < 0;
-        let z = self.nz as u16 == 0;
-        let v = self.ps & psw::V != 0;
-        let carry = self.ps & psw::C != 0;
-        match c {
-            0 => true,
-            1 => !z,
-            2 => z,
-            3 => n == v,
-            4 => n != v,
-            5 => !z && n == v,
-            6 => z || n != v,
-            7 => !n,
-            8 => n,
-            9 => !carry && !z,
-            10 => carry || z,
-            11 => !v,
-            12 => v,
-            13 => !carry,
-            _ => carry,
-        }
+        kind::COND[c as usize] >> (self.psw() & 0o17) & 1 != 0
     }
 
     #[inline(always)]
@@ -1249,21 +1266,13 @@ fn run_fast<B: Bus>(
             75 => f.sob(w, 6),
             // Listed value by value (a range pattern would be tested apart from the jump
             // table).
-            16 => f.branch(w, f.taken(0)),
-            17 => f.branch(w, f.taken(1)),
-            18 => f.branch(w, f.taken(2)),
-            19 => f.branch(w, f.taken(3)),
-            20 => f.branch(w, f.taken(4)),
-            21 => f.branch(w, f.taken(5)),
-            22 => f.branch(w, f.taken(6)),
-            23 => f.branch(w, f.taken(7)),
-            24 => f.branch(w, f.taken(8)),
-            25 => f.branch(w, f.taken(9)),
-            26 => f.branch(w, f.taken(10)),
-            27 => f.branch(w, f.taken(11)),
-            28 => f.branch(w, f.taken(12)),
-            29 => f.branch(w, f.taken(13)),
-            30 => f.branch(w, f.taken(14)),
+            // All the branches in one arm, so that they are one target of the dispatch for
+            // the host's branch predictor (15 arms of their own measured a quarter more
+            // mispredicted dispatches on 791401, under cachegrind's model). Listed value by
+            // value: a range pattern would be tested apart from the jump table.
+            k @ (16 | 17 | 18 | 19 | 20 | 21 | 22 | 23 | 24 | 25 | 26 | 27 | 28 | 29 | 30) => {
+                f.branch(w, f.taken(k - kind::BRANCH))
+            }
             kind::CCC => {
                 let bits = w & 0o17;
                 let p = f.psw();
