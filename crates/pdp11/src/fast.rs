@@ -47,10 +47,10 @@
 //! forms with a handler per destination register: (a) 33.5 -> 32.5. The `(R)` forms apart
 //! by which operand is in memory (source alone, or destination): (b) 42.4 -> 37.1. The
 //! branches one arm again, their condition looked up by the PS put together: (b) 37.1 ->
-//! 38.1 and 791401 54.6 -> 62.0, but 791401 about a third faster by the clock (80-99 MIPS
-//! against 74-82): all the branches are one target of the dispatch, where fifteen arms
-//! gave the host's predictor fifteen (cachegrind's branch model, 6 passes of 791401: 4.0
-//! -> 3.2 million mispredicted dispatches).
+//! 38.1 and 791401 54.6 -> 62.0, but 791401 about a third faster by the clock (98-106
+//! MIPS against 74-82, 5 runs in turn): all the branches are one target of the dispatch,
+//! where fifteen arms gave the host's predictor fifteen (cachegrind's branch model, 6
+//! passes of 791401: 4.0 -> 3.2 million mispredicted dispatches).
 //!
 //! Host instructions are not the whole story on the development machine: builds with
 //! fewer of them ran up to 2.7 times slower, with the board's RAM held inline rather than
