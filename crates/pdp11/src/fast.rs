@@ -35,9 +35,9 @@
 //! returns by itself (`leave!`), rather than through a value the loop breaks with, so that
 //! the hot path carries nothing for a shared exit block: (a) 42.0 -> 38.0, (b) 49.7 ->
 //! 45.7, 791401 57.7 -> 53.7. Tried and dropped: the fetch, checks and dispatch as one
-//! block with the checks as conditional moves (40.0 on (a), but slower by the clock: the
-//! dispatch then waits on the clock's compare), and every handler with its own copy of
-//! the fetch and dispatch (48.5 on (a)).
+//! block with the checks as conditional moves (40.0 on (a), but slower by the clock), and
+//! every handler with its own copy of the fetch and dispatch (48.5 and 44.5 on (a), in two
+//! versions of the loop).
 //!
 //! N and Z are kept as the result that set them (`Fast::nz`), not as PS bits: most
 //! instructions set them and few read them (the branches, MFPS, the condition-code
@@ -61,11 +61,12 @@
 //! change here was kept only if `dvk bench`, run in turn with the build before it, was
 //! faster too.
 //!
-//! Semantics and timing are the general executor's: the same helpers compute the flags,
-//! the decode table's cost is charged once per instruction, the same bus transfers happen
-//! in the same order with the same wait states and clock, and a bus error is handled by
-//! the same [`Cpu::fault`]. An access to the I/O page ends the batch after its instruction
-//! (the general path's `flag_io`), so that the CPU re-reads its interrupt lines.
+//! Semantics and timing are the general executor's: the same helpers compute the results
+//! and V and C (N and Z follow from the same results), the decode table's cost is charged
+//! once per instruction, the same bus transfers happen in the same order with the same
+//! wait states and clock, and a bus error is handled by the same [`Cpu::fault`]. An access
+//! to the I/O page ends the batch after its instruction (the general path's `flag_io`), so
+//! that the CPU re-reads its interrupt lines.
 
 use crate::cpu::{Bus, BusError, Cpu, Fault, psw};
 use crate::decode::{Entry, Op};
