@@ -81,7 +81,7 @@ pub(crate) fn word_op(i: u8, s: u16, d: u16) -> (Option<u16>, u16, u16) {
 
 /// Whether the branch `op` is taken with the flags in `ps` (BR always).
 #[inline(always)]
-pub(crate) fn branch_taken(op: Op, ps: u16) -> bool {
+pub(crate) const fn branch_taken(op: Op, ps: u16) -> bool {
     let (n, z) = (ps & psw::N != 0, ps & psw::Z != 0);
     let (v, c) = (ps & psw::V != 0, ps & psw::C != 0);
     match op {

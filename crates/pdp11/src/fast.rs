@@ -70,9 +70,7 @@
 
 use crate::cpu::{Bus, BusError, Cpu, Fault, psw};
 use crate::decode::{Entry, Op};
-use crate::execute::{
-    add16, branch_taken, single_byte, single_word, sub8, sub16, word_op, word_op_index,
-};
+use crate::execute::{add16, branch_taken, single_byte, single_word, sub8, sub16, word_op_index};
 use crate::timing;
 
 /// The fast path's handlers, one per decode-table [`Entry::kind`]: what the word's
@@ -182,32 +180,14 @@ pub(crate) mod kind {
     ];
 
     /// For each branch condition, bit `NZVC` (the PS's low four bits as a number) is set
-    /// when the branch is taken with those flags.
+    /// when the branch is taken with those flags: the executor's `branch_taken` as a table.
     pub const COND: [u16; 16] = {
         let mut t = [0u16; 16];
         let mut k = 0;
-        while k < 15 {
+        while k < BRANCHES.len() {
             let mut f = 0;
             while f < 16 {
-                let (n, z, v, c) = (f & 8 != 0, f & 4 != 0, f & 2 != 0, f & 1 != 0);
-                let taken = match k {
-                    0 => true,
-                    1 => !z,
-                    2 => z,
-                    3 => n == v,
-                    4 => n != v,
-                    5 => !z && n == v,
-                    6 => z || n != v,
-                    7 => !n,
-                    8 => n,
-                    9 => !c && !z,
-                    10 => c || z,
-                    11 => !v,
-                    12 => v,
-                    13 => !c,
-                    _ => c,
-                };
-                if taken {
+                if crate::execute::branch_taken(BRANCHES[k], f) {
                     t[k] |= 1 << f;
                 }
                 f += 1;
@@ -282,6 +262,37 @@ pub(crate) mod kind {
             Op::Ccc => CCC,
             Op::Rts => RTS,
             _ => GENERAL,
+        }
+    }
+}
+
+/// A word double-operand operation, `kind::DOUBLE[i]` for `i` 1-6 (CMP BIT BIC BIS ADD SUB,
+/// the executor's `word_op` order): the word to store (none for CMP and BIT) and the
+/// condition codes, as [`Fast::cc`] takes them (kept bits, N and Z, V and C). Written here
+/// rather than through `word_op`, whose N Z V C result the fast path would take apart.
+#[inline(always)]
+fn alu(i: u8, s: u16, d: u16) -> (Option<u16>, u16, u32, u16) {
+    match i {
+        1 => {
+            let (r, f) = sub16(s, d);
+            (None, 0, w32(r), f & 0o3)
+        }
+        2 => (None, psw::C, w32(s & d), 0),
+        3 => {
+            let r = d & !s;
+            (Some(r), psw::C, w32(r), 0)
+        }
+        4 => {
+            let r = d | s;
+            (Some(r), psw::C, w32(r), 0)
+        }
+        5 => {
+            let (r, f) = add16(d, s);
+            (Some(r), 0, w32(r), f)
+        }
+        _ => {
+            let (r, f) = sub16(d, s);
+            (Some(r), 0, w32(r), f & 0o3)
         }
     }
 }
@@ -534,15 +545,6 @@ impl<B: Bus> Fast<'_, B> {
         self.put_b(l, v)
     }
 
-    /// Sets the condition codes to `set` (N Z V C bits), keeping those of `mask_keep` (V or
-    /// C: N and Z are always set).
-    #[inline(always)]
-    fn flags(&mut self, mask_keep: u16, set: u16) {
-        debug_assert_eq!(mask_keep & (psw::N | psw::Z), 0);
-        self.nz = nz_of(set);
-        self.ps = (self.ps & (mask_keep | !0o3)) | (set & 0o3);
-    }
-
     /// Sets N and Z from `nz` (a result sign-extended, [`w32`] or [`b32`]) and V and C to
     /// `vc`, keeping the V or C bits of `keep`.
     #[inline(always)]
@@ -628,47 +630,33 @@ impl<B: Bus> Fast<'_, B> {
             return Ok(());
         }
         let d = if dmem { self.rd_w(da)? } else { self.r[dr] };
-        // Written out here rather than through `word_op`: the hot loops measured 10-20 %
-        // slower with the shared helper's (Option, keep, flags) result.
-        let (r, f, keep) = match i {
-            1 => {
-                let (r, f) = sub16(s, d);
-                self.cc(0, w32(r), f & 0o3);
-                return Ok(());
+        let (r, keep, nz, vc) = alu(i, s, d);
+        if let Some(r) = r {
+            if dmem {
+                self.wr_w(da, r)?;
+            } else {
+                self.r[dr] = r;
             }
-            2 => {
-                self.cc(psw::C, w32(s & d), 0);
-                return Ok(());
-            }
-            3 => (d & !s, 0, psw::C),
-            4 => (d | s, 0, psw::C),
-            5 => {
-                let (r, f) = add16(d, s);
-                (r, f, 0)
-            }
-            _ => {
-                let (r, f) = sub16(d, s);
-                (r, f & 0o3, 0)
-            }
-        };
-        if dmem {
-            self.wr_w(da, r)?;
-        } else {
-            self.r[dr] = r;
         }
-        self.cc(keep, w32(r), f);
+        self.cc(keep, nz, vc);
         Ok(())
+    }
+
+    /// The operand of a `kind::SINGLE` or `kind::SINGLE_B` word: `R` or `(R)`, R0-R6.
+    #[inline(always)]
+    fn single_loc(&self, w: u16) -> Loc {
+        let dr = (w & 7) as usize;
+        if w & 0o70 == 0 {
+            Loc::Reg(dr)
+        } else {
+            Loc::Mem(self.r[dr])
+        }
     }
 
     /// A word single-operand instruction (`kind::SINGLES`) on `R` or `(R)`, R0-R6.
     #[inline(always)]
     fn single(&mut self, w: u16, op: Op) -> R<()> {
-        let dr = (w & 7) as usize;
-        let l = if w & 0o70 == 0 {
-            Loc::Reg(dr)
-        } else {
-            Loc::Mem(self.r[dr])
-        };
+        let l = self.single_loc(w);
         match op {
             Op::Clr => {
                 self.put_w(l, 0)?;
@@ -693,12 +681,7 @@ impl<B: Bus> Fast<'_, B> {
     /// general arm's byte forms).
     #[inline(always)]
     fn single_b(&mut self, w: u16, op: Op) -> R<()> {
-        let dr = (w & 7) as usize;
-        let l = if w & 0o70 == 0 {
-            Loc::Reg(dr)
-        } else {
-            Loc::Mem(self.r[dr])
-        };
+        let l = self.single_loc(w);
         match op {
             Op::Clrb => {
                 self.put_b_rmw(l, 0)?;
@@ -797,30 +780,11 @@ impl<B: Bus> Fast<'_, B> {
             return Ok(());
         }
         let d = self.get_w(dl)?;
-        // As in `double`: written out for the hot loop's sake.
-        let (r, f, keep) = match i {
-            1 => {
-                let (r, f) = sub16(s, d);
-                self.cc(0, w32(r), f & 0o3);
-                return Ok(());
-            }
-            2 => {
-                self.cc(psw::C, w32(s & d), 0);
-                return Ok(());
-            }
-            3 => (d & !s, 0, psw::C),
-            4 => (d | s, 0, psw::C),
-            5 => {
-                let (r, f) = add16(d, s);
-                (r, f, 0)
-            }
-            _ => {
-                let (r, f) = sub16(d, s);
-                (r, f & 0o3, 0)
-            }
-        };
-        self.put_w(dl, r)?;
-        self.cc(keep, w32(r), f);
+        let (r, keep, nz, vc) = alu(i, s, d);
+        if let Some(r) = r {
+            self.put_w(dl, r)?;
+        }
+        self.cc(keep, nz, vc);
         Ok(())
     }
 
@@ -871,11 +835,11 @@ impl<B: Bus> Fast<'_, B> {
                 let s = self.get_w(sl)?;
                 let dl = self.loc_w(dm, dr)?;
                 let d = self.get_w(dl)?;
-                let (r, keep, f) = word_op(word_op_index(op), s, d);
+                let (r, keep, nz, vc) = alu(word_op_index(op), s, d);
                 if let Some(r) = r {
                     self.put_w(dl, r)?;
                 }
-                self.flags(keep, f);
+                self.cc(keep, nz, vc);
             }
             Op::Movb => {
                 let sl = self.loc_b(sm, sr)?;
