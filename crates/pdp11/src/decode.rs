@@ -176,6 +176,38 @@ impl Fast {
     }
 }
 
+/// The word single-operand instructions, in opcode order (005000-006377 by 000100).
+pub(crate) const SINGLE: [Op; 12] = [
+    Op::Clr,
+    Op::Com,
+    Op::Inc,
+    Op::Dec,
+    Op::Neg,
+    Op::Adc,
+    Op::Sbc,
+    Op::Tst,
+    Op::Ror,
+    Op::Rol,
+    Op::Asr,
+    Op::Asl,
+];
+
+/// Their byte forms, in the same order (105000-106377).
+pub(crate) const SINGLE_B: [Op; 12] = [
+    Op::Clrb,
+    Op::Comb,
+    Op::Incb,
+    Op::Decb,
+    Op::Negb,
+    Op::Adcb,
+    Op::Sbcb,
+    Op::Tstb,
+    Op::Rorb,
+    Op::Rolb,
+    Op::Asrb,
+    Op::Aslb,
+];
+
 /// The shared decode table.
 pub fn table() -> &'static [Entry; 0o200000] {
     static TABLE: OnceLock<Box<[Entry; 0o200000]>> = OnceLock::new();
@@ -255,35 +287,7 @@ fn build() -> Box<[Op; 0o200000]> {
         set(base, base + 0o377, op);
     }
     set(0o004000, 0o004777, Op::Jsr);
-    let single = [
-        Op::Clr,
-        Op::Com,
-        Op::Inc,
-        Op::Dec,
-        Op::Neg,
-        Op::Adc,
-        Op::Sbc,
-        Op::Tst,
-        Op::Ror,
-        Op::Rol,
-        Op::Asr,
-        Op::Asl,
-    ];
-    let single_b = [
-        Op::Clrb,
-        Op::Comb,
-        Op::Incb,
-        Op::Decb,
-        Op::Negb,
-        Op::Adcb,
-        Op::Sbcb,
-        Op::Tstb,
-        Op::Rorb,
-        Op::Rolb,
-        Op::Asrb,
-        Op::Aslb,
-    ];
-    for (i, (&w, &b)) in single.iter().zip(single_b.iter()).enumerate() {
+    for (i, (&w, &b)) in SINGLE.iter().zip(SINGLE_B.iter()).enumerate() {
         let base = 0o005000 + 0o100 * i as u32;
         set(base, base + 0o77, w);
         set(base + 0o100000, base + 0o100077, b);

@@ -115,40 +115,15 @@ pub(crate) mod kind {
     /// SOB on R1: `SOB_R1 + register - 1` for R1-R6.
     pub const SOB_R1: u8 = 70;
 
-    /// The byte single-operand instructions of [`SINGLE_B`], in index order.
-    pub const SINGLES_B: [Op; 12] = [
-        Op::Clrb,
-        Op::Tstb,
-        Op::Comb,
-        Op::Incb,
-        Op::Decb,
-        Op::Negb,
-        Op::Adcb,
-        Op::Sbcb,
-        Op::Rorb,
-        Op::Rolb,
-        Op::Asrb,
-        Op::Aslb,
-    ];
+    /// The byte single-operand instructions of [`SINGLE_B`], in index order (opcode
+    /// order).
+    pub const SINGLES_B: [Op; 12] = crate::decode::SINGLE_B;
 
     /// The byte double-operand instructions of [`DOUBLE_B`], in index order.
     pub const DOUBLES_B: [Op; 5] = [Op::Movb, Op::Cmpb, Op::Bitb, Op::Bicb, Op::Bisb];
 
-    /// The single-operand instructions of [`SINGLE`], in index order.
-    pub const SINGLES: [Op; 12] = [
-        Op::Clr,
-        Op::Tst,
-        Op::Com,
-        Op::Inc,
-        Op::Dec,
-        Op::Neg,
-        Op::Adc,
-        Op::Sbc,
-        Op::Ror,
-        Op::Rol,
-        Op::Asr,
-        Op::Asl,
-    ];
+    /// The single-operand instructions of [`SINGLE`], in index order (opcode order).
+    pub const SINGLES: [Op; 12] = crate::decode::SINGLE;
 
     /// The double-operand instructions of [`RR`] and [`MEM`], in index order.
     pub const DOUBLE: [Op; 7] = [
@@ -1267,18 +1242,18 @@ fn run_fast<B: Bus>(
                 f.set(sr, link);
                 f.pc = target;
             }
-            41 => ok!(f.single(w, Op::Clr)),
-            42 => ok!(f.single(w, Op::Tst)),
-            43 => ok!(f.single(w, Op::Com)),
-            44 => ok!(f.single(w, Op::Inc)),
-            45 => ok!(f.single(w, Op::Dec)),
-            46 => ok!(f.single(w, Op::Neg)),
-            47 => ok!(f.single(w, Op::Adc)),
-            48 => ok!(f.single(w, Op::Sbc)),
-            49 => ok!(f.single(w, Op::Ror)),
-            50 => ok!(f.single(w, Op::Rol)),
-            51 => ok!(f.single(w, Op::Asr)),
-            52 => ok!(f.single(w, Op::Asl)),
+            41 => ok!(f.single(w, kind::SINGLES[0])),
+            42 => ok!(f.single(w, kind::SINGLES[1])),
+            43 => ok!(f.single(w, kind::SINGLES[2])),
+            44 => ok!(f.single(w, kind::SINGLES[3])),
+            45 => ok!(f.single(w, kind::SINGLES[4])),
+            46 => ok!(f.single(w, kind::SINGLES[5])),
+            47 => ok!(f.single(w, kind::SINGLES[6])),
+            48 => ok!(f.single(w, kind::SINGLES[7])),
+            49 => ok!(f.single(w, kind::SINGLES[8])),
+            50 => ok!(f.single(w, kind::SINGLES[9])),
+            51 => ok!(f.single(w, kind::SINGLES[10])),
+            52 => ok!(f.single(w, kind::SINGLES[11])),
             kind::RTS => {
                 let dr = (w & 7) as usize;
                 let target = f.reg(dr);
@@ -1286,18 +1261,18 @@ fn run_fast<B: Bus>(
                 let v = ok!(f.pop());
                 f.set(dr, v);
             }
-            53 => ok!(f.single_b(w, Op::Clrb)),
-            54 => ok!(f.single_b(w, Op::Tstb)),
-            55 => ok!(f.single_b(w, Op::Comb)),
-            56 => ok!(f.single_b(w, Op::Incb)),
-            57 => ok!(f.single_b(w, Op::Decb)),
-            58 => ok!(f.single_b(w, Op::Negb)),
-            59 => ok!(f.single_b(w, Op::Adcb)),
-            60 => ok!(f.single_b(w, Op::Sbcb)),
-            61 => ok!(f.single_b(w, Op::Rorb)),
-            62 => ok!(f.single_b(w, Op::Rolb)),
-            63 => ok!(f.single_b(w, Op::Asrb)),
-            64 => ok!(f.single_b(w, Op::Aslb)),
+            53 => ok!(f.single_b(w, kind::SINGLES_B[0])),
+            54 => ok!(f.single_b(w, kind::SINGLES_B[1])),
+            55 => ok!(f.single_b(w, kind::SINGLES_B[2])),
+            56 => ok!(f.single_b(w, kind::SINGLES_B[3])),
+            57 => ok!(f.single_b(w, kind::SINGLES_B[4])),
+            58 => ok!(f.single_b(w, kind::SINGLES_B[5])),
+            59 => ok!(f.single_b(w, kind::SINGLES_B[6])),
+            60 => ok!(f.single_b(w, kind::SINGLES_B[7])),
+            61 => ok!(f.single_b(w, kind::SINGLES_B[8])),
+            62 => ok!(f.single_b(w, kind::SINGLES_B[9])),
+            63 => ok!(f.single_b(w, kind::SINGLES_B[10])),
+            64 => ok!(f.single_b(w, kind::SINGLES_B[11])),
             65 => ok!(f.double_b(w, 0)),
             66 => ok!(f.double_b(w, 1)),
             67 => ok!(f.double_b(w, 2)),
