@@ -61,6 +61,14 @@
 //! change here was kept only if `dvk bench`, run in turn with the build before it, was
 //! faster too.
 //!
+//! The workspace's crates are compiled with the static relocation model on
+//! x86_64-unknown-linux-gnu (tools/rustc-static, cargo's rustc wrapper for workspace
+//! members). Position-independent code dispatches through the jump table in three
+//! instructions (load the entry, add the table's address, jump) and holds the table's
+//! address in a host register; the static model jumps through the table in one, and that
+//! register went to `nz`, which was kept in the stack frame before: (a) 32.5 -> 30.0, (b)
+//! 38.1 -> 35.1, 791401 61.9 -> 55.7.
+//!
 //! Semantics and timing are the general executor's: the same helpers compute the results
 //! and V and C (N and Z follow from the same results), the decode table's cost is charged
 //! once per instruction, the same bus transfers happen in the same order with the same
