@@ -13,8 +13,8 @@
 //!
 //! The words it runs by itself are those with a handler (`kind`, chosen once per opcode in
 //! the decode table): the word double-operand instructions on `R` (a handler per operation
-//! and destination register), `(R)` and `#n`, the byte double-operand ones (MOVB CMPB BITB
-//! BICB BISB) on the same, the word and byte single-operand ones on `R` and `(R)`, SOB (a
+//! and destination register), `(R)`, `#n` and the relative `A`, the byte double-operand
+//! ones (MOVB CMPB BITB BICB BISB) on the same, the word and byte single-operand ones on `R` and `(R)`, SOB (a
 //! handler per register), the branches, the condition-code operators, `JSR R,@#A` and RTS;
 //! any other mode goes through the general arm (this module's copy of the executor's
 //! operand flow, out of line).
@@ -107,7 +107,8 @@ pub(crate) mod kind {
     /// RTS.
     pub const RTS: u8 = 32;
     /// Word double-operand with one or both operands an immediate `#n` (mode 2 on the
-    /// PC), any other one `R` or `(R)` with R0-R6: `IMM + index`.
+    /// PC) or a relative address `A` (mode 6 on the PC), any other one `R` or `(R)` with
+    /// R0-R6: `IMM + index`.
     pub const IMM: u8 = 33;
     /// `JSR R,@#A`.
     pub const JSR_ABS: u8 = 40;
@@ -118,7 +119,8 @@ pub(crate) mod kind {
     /// [`SINGLES_B`]).
     pub const SINGLE_B: u8 = 53;
     /// Byte double-operand (MOVB CMPB BITB BICB BISB) with each operand `R` or `(R)` with
-    /// R0-R6, or an immediate `#n`: `DOUBLE_B + index` (see [`DOUBLES_B`]).
+    /// R0-R6, an immediate `#n` or a relative address `A`: `DOUBLE_B + index` (see
+    /// [`DOUBLES_B`]).
     pub const DOUBLE_B: u8 = 65;
     /// SOB on R1: `SOB_R1 + register - 1` for R1-R6.
     pub const SOB_R1: u8 = 70;
@@ -207,8 +209,8 @@ pub(crate) mod kind {
                 (if dm == 0 { MEM_SRC } else { MEM }) + i as u8
             };
         }
-        // R or (R) with R0-R6, or #n.
-        let simple = |m: u16, r: u16| m <= 1 && r != 7 || m == 2 && r == 7;
+        // R or (R) with R0-R6, #n, or a relative address A (mode 6 on the PC).
+        let simple = |m: u16, r: u16| m <= 1 && r != 7 || (m == 2 || m == 6) && r == 7;
         if let Some(i) = DOUBLE.iter().position(|&d| d == op)
             && simple(sm, sr)
             && simple(dm, dr)
@@ -685,19 +687,24 @@ impl<B: Bus> Fast<'_, B> {
         Ok(())
     }
 
-    /// An operand of `kind::DOUBLE_B`: `R` or `(R)` with R0-R6, or `#n` (mode 2 on the PC,
-    /// which steps by 2 for bytes too).
+    /// An operand of `kind::IMM` or `kind::DOUBLE_B`: `R` or `(R)` with R0-R6, `#n` (mode
+    /// 2 on the PC, which steps by 2 for bytes too) or a relative address `A` (mode 6 on the
+    /// PC: the word after the instruction plus the PC past it), as the executor's `ea`.
     #[inline(always)]
-    fn simple_loc(&mut self, mode: u16, r: usize) -> Loc {
-        match mode {
+    fn simple_loc(&mut self, mode: u16, r: usize) -> R<Loc> {
+        Ok(match mode {
             0 => Loc::Reg(r),
             1 => Loc::Mem(self.r[r]),
-            _ => {
+            2 => {
                 let a = self.pc;
                 self.pc = a.wrapping_add(2);
                 Loc::Mem(a)
             }
-        }
+            _ => {
+                let x = self.fetch()?;
+                Loc::Mem(self.pc.wrapping_add(x))
+            }
+        })
     }
 
     /// A byte double-operand instruction (`kind::DOUBLES_B[i]`) on simple operands (the
@@ -706,9 +713,9 @@ impl<B: Bus> Fast<'_, B> {
     fn double_b(&mut self, w: u16, i: u8) -> R<()> {
         let (sm, sr) = ((w >> 9) & 7, ((w >> 6) & 7) as usize);
         let (dm, dr) = ((w >> 3) & 7, (w & 7) as usize);
-        let sl = self.simple_loc(sm, sr);
+        let sl = self.simple_loc(sm, sr)?;
         let s = self.get_b(sl)?;
-        let dl = self.simple_loc(dm, dr);
+        let dl = self.simple_loc(dm, dr)?;
         match i {
             0 => {
                 match dl {
@@ -735,28 +742,15 @@ impl<B: Bus> Fast<'_, B> {
         Ok(())
     }
 
-    /// [`Fast::double`] where an operand may also be an immediate (`kind::IMM`).
+    /// [`Fast::double`] where an operand may also be an immediate or a relative address
+    /// (`kind::IMM`).
     #[inline(always)]
     fn double_imm(&mut self, w: u16, i: u8) -> R<()> {
         let (sm, sr) = ((w >> 9) & 7, ((w >> 6) & 7) as usize);
         let (dm, dr) = ((w >> 3) & 7, (w & 7) as usize);
-        let s = match sm {
-            0 => self.r[sr],
-            1 => {
-                let a = self.r[sr];
-                self.rd_w(a)?
-            }
-            _ => self.fetch()?,
-        };
-        let dl = match dm {
-            0 => Loc::Reg(dr),
-            1 => Loc::Mem(self.r[dr]),
-            _ => {
-                let a = self.pc;
-                self.pc = a.wrapping_add(2);
-                Loc::Mem(a)
-            }
-        };
+        let sl = self.simple_loc(sm, sr)?;
+        let s = self.get_w(sl)?;
+        let dl = self.simple_loc(dm, dr)?;
         if i == 0 {
             self.put_w(dl, s)?;
             self.cc(psw::C, w32(s), 0);
