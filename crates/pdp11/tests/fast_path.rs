@@ -68,15 +68,11 @@ fn word() -> impl Strategy<Value = u16> {
         0u16..8,
     )
         .prop_map(|(op, sm, sr, dm, dr)| op << 12 | sm << 9 | sr << 6 | dm << 3 | dr);
-    // Word and byte double-operand words whose operands are each R, (R), #n or a relative
-    // address A (the fast path's immediate and byte handlers).
-    let operand = || {
-        prop_oneof![
-            (0u16..2, 0u16..8).prop_map(|(m, r)| m << 3 | r),
-            Just(0o27),
-            Just(0o67)
-        ]
-    };
+    // Word and byte double-operand words whose operands are each in a mode without
+    // deferral, on any register: R, (R), #n and the relative A are the fast path's
+    // immediate and byte handlers, the other modes its general arm.
+    let operand =
+        || (prop::sample::select(vec![0u16, 1, 2, 4, 6]), 0u16..8).prop_map(|(m, r)| m << 3 | r);
     let simple_double = (
         prop::sample::select(vec![
             1u16, 2, 3, 4, 5, 6, 0o11, 0o12, 0o13, 0o14, 0o15, 0o16,
