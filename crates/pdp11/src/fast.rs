@@ -64,8 +64,7 @@
 //! The immediate and byte double-operand handlers also take the relative `A` (mode 6 on
 //! the PC): 791401 55.7 -> 53.8, about 4 % faster by the clock. Tried and dropped: the
 //! same handlers on every mode without deferral (`(R)+`, `-(R)` and `X(R)` besides): 51.7
-//! on 791401, but 5 % slower by the clock in 5 runs in turn (each handler's operands
-//! then take one of five paths instead of one of four).
+//! on 791401, but 5 % slower by the clock in 5 runs in turn (the cause not found).
 //!
 //! The workspace's crates are compiled with the static relocation model on
 //! x86_64-unknown-linux-gnu (tools/rustc-static, cargo's rustc wrapper for workspace
