@@ -61,18 +61,20 @@
 //! change here was kept only if `dvk bench`, run in turn with the build before it, was
 //! faster too.
 //!
-//! The immediate and byte double-operand handlers also take the relative `A` (mode 6 on
-//! the PC): 791401 55.7 -> 53.8, about 4 % faster by the clock. Tried and dropped: the
-//! same handlers on every mode without deferral (`(R)+`, `-(R)` and `X(R)` besides): 51.7
-//! on 791401, but 5 % slower by the clock in 5 runs in turn (the cause not found).
-//!
 //! The workspace's crates are compiled with the static relocation model on
 //! x86_64-unknown-linux-gnu (tools/rustc-static, cargo's rustc wrapper for workspace
 //! members). Position-independent code dispatches through the jump table in three
 //! instructions (load the entry, add the table's address, jump) and holds the table's
-//! address in a host register; the static model jumps through the table in one, and that
-//! register went to `nz`, which was kept in the stack frame before: (a) 32.5 -> 30.0, (b)
-//! 38.1 -> 35.1, 791401 61.9 -> 55.7.
+//! address in a host register; the static model jumps through the table in one: (a) 32.5 ->
+//! 30.0, (b) 38.1 -> 35.1, 791401 61.9 -> 55.7; by the clock, in turn with the build
+//! before, 791401 -1 to +26 % per run (7 runs), the register loop 3-16 % on the best round,
+//! the memory loop within the noise.
+//!
+//! The immediate and byte double-operand handlers also take the relative `A` (mode 6 on the
+//! PC): 791401 55.7 -> 53.8, about 4 % faster by the clock; the loops, which do not run
+//! them, (a) 30.0 -> 30.5 and (b) 35.1 -> 34.4, the same by the clock. Tried and dropped:
+//! the same handlers on every mode without deferral (`(R)+`, `-(R)` and `X(R)` besides):
+//! 51.7 on 791401, but 5 % slower by the clock in 5 runs in turn (the cause not found).
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the results
 //! and V and C (N and Z follow from the same results), the decode table's cost is charged
