@@ -67,7 +67,7 @@
 //! instructions (load the entry, add the table's address, jump) and holds the table's
 //! address in a host register; the static model jumps through the table in one: (a) 32.5 ->
 //! 30.0, (b) 38.1 -> 35.1, 791401 61.9 -> 55.7; by the clock, in turn with the build
-//! before, 791401 -1 to +26 % per run (7 runs), the register loop 3-16 % on the best round,
+//! before, 791401 -1 to +26 % per run (7 runs), the register loop 2-16 % on the best round,
 //! the memory loop within the noise.
 //!
 //! The immediate and byte double-operand handlers also take the relative `A` (mode 6 on the
