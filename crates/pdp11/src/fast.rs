@@ -71,10 +71,11 @@
 //! the memory loop within the noise.
 //!
 //! The immediate and byte double-operand handlers also take the relative `A` (mode 6 on the
-//! PC): 791401 55.7 -> 53.8, about 4 % faster by the clock; the loops, which do not run
-//! them, (a) 30.0 -> 30.5 and (b) 35.1 -> 34.4, the same by the clock. Tried and dropped:
-//! the same handlers on every mode without deferral (`(R)+`, `-(R)` and `X(R)` besides):
-//! 51.7 on 791401, but 5 % slower by the clock in 5 runs in turn (the cause not found).
+//! PC): 791401 55.7 -> 53.8, 1-5 % faster by the clock in each of 8 runs in turn; the
+//! loops, which do not run them, (a) 30.0 -> 30.5 and (b) 35.1 -> 34.4, the register loop
+//! the same by the clock. Tried and dropped: the same handlers on every mode without
+//! deferral (`(R)+`, `-(R)` and `X(R)` besides): 51.7 on 791401, but 5 % slower by the
+//! clock in 5 runs in turn (the cause not found).
 //!
 //! Semantics and timing are the general executor's: the same helpers compute the results
 //! and V and C (N and Z follow from the same results), the decode table's cost is charged
