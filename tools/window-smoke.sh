@@ -16,21 +16,22 @@
 #     the window must then show the deposited character, not the typed one. F6 must write
 #     dvk-001.snap, which `dvk run --headless --restore` must accept and run on from.
 #   rafos: `--rafos` with SY: a copy of ../shared/disks/rt11-utils.dsk and DK: a host
-#     folder holding T.MAC: DIR lists DK: through DIR.SAV, R PIP copies SY:STARTS.COM to DK:, R MACRO assembles T.MAC into
-#     T.OBJ and T.LST, ^C after each; R DBAS (Vilnius BASIC) prints PRINT 2+2 and SYSTEM
-#     goes back to the layer's prompt. The same keys, each line once the program has
-#     prompted, go to a headless run first (a debugger script of send/expect); the window
-#     must come to the same screen text and picture, and its folder must hold the same
-#     COPY.COM and T.OBJ. DBAS writes to the console's transmitter itself and its prompt
-#     is ESC sequences the KSM does not know (they show as text), so the window waits for
-#     its screen to be settled after its Ok and its answer, not for a prompt row. (Its
-#     screen once differed from the headless run's around its first output: the layer's
-#     transmitter interrupt reached the CPU only at the next device event, so the echo's
-#     CR and DBAS's first character met in the UART's holding register depending on when
-#     Return was typed; fixed in dvk::machine, tests/rafos.rs checks it.) DBAS also turns
-#     the KGD's text off (CR 040000), so from then on the picture is blank in both runs
-#     and the screen text is what tells them apart. Skipped, with the reason, when the
-#     disk is absent (DVK_SHARED names the shared folder).
+#     folder holding T.MAC: DIR lists DK: through DIR.SAV, R PIP copies SY:STARTS.COM
+#     to DK:, R MACRO assembles T.MAC into T.OBJ and T.LST, ^C after each; R DBAS
+#     (Vilnius BASIC) prints PRINT 2+2 and SYSTEM goes back to the layer's prompt. The
+#     same keys, each line once the program has prompted, go to a headless run first (a
+#     debugger script of send/expect); the window must come to the same screen text and
+#     picture, and its folder must hold the same COPY.COM and T.OBJ. DBAS writes to the
+#     console's transmitter itself and its prompt is ESC sequences the KSM does not
+#     know (they show as text), so the window waits for its screen to be settled after
+#     its Ok and its answer, not for a prompt row. (Its screen once differed from the
+#     headless run's around its first output: the layer's transmitter interrupt reached
+#     the CPU only at the next device event, so the echo's CR and DBAS's first
+#     character met in the UART's holding register depending on when Return was typed;
+#     fixed in dvk::machine, tests/rafos.rs checks it.) DBAS also turns the KGD's text
+#     off (CR 040000), so from then on the picture is blank in both runs and the screen
+#     text is what tells them apart. Skipped, with the reason, when the disk is absent
+#     (DVK_SHARED names the shared folder).
 # Also reports the window's CPU use at real speed and the time each scenario took.
 # Needs xvfb-run and xdotool (apt-get install xvfb xdotool). Usage: tools/window-smoke.sh [DVK]
 set -euo pipefail

@@ -327,7 +327,7 @@ pub fn main(args: BenchArgs) -> Result<()> {
             ours.push(f.mips());
         }
         if rounds > 1 {
-            report_best(&w.name[..3], &ours, &simhs)?;
+            report_best(&format!("({c})"), &ours, &simhs)?;
         }
     }
     let rom = args.testrom.clone().or_else(|| {

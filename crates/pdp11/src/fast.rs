@@ -100,6 +100,8 @@ pub(crate) mod kind {
     /// (index in [`DOUBLE`]: MOV CMP BIT BIC BIS ADD SUB), each destination register a
     /// handler of its own, so that its address is a constant.
     pub const RR: u8 = 76;
+    /// The last [`RR`] handler (SUB to R6).
+    pub const RR_LAST: u8 = RR + 7 * 7 - 1;
     /// The same with the destination `(R)` and the source `R` or `(R)`, R0-R6: `MEM +
     /// index`.
     pub const MEM: u8 = 8;
@@ -195,7 +197,7 @@ pub(crate) mod kind {
     #[inline(always)]
     pub fn fast_form(k: u8) -> u8 {
         match k {
-            RR..=124 => (k - RR) / 7 + 1,
+            RR..=RR_LAST => (k - RR) / 7 + 1,
             MEM_SRC..MEM => k - MEM_SRC + 1,
             MEM..SOB => k - MEM + 1,
             _ => 0,
@@ -1219,8 +1221,6 @@ fn run_fast<B: Bus>(
             73 => f.sob(w, 4),
             74 => f.sob(w, 5),
             75 => f.sob(w, 6),
-            // Listed value by value (a range pattern would be tested apart from the jump
-            // table).
             // All the branches in one arm, so that they are one target of the dispatch for
             // the host's branch predictor (15 arms of their own measured a quarter more
             // mispredicted dispatches on 791401, under cachegrind's model). Listed value by
@@ -1338,7 +1338,8 @@ fn run_fast<B: Bus>(
             123 => ok!(f.double(w, 6, Mem::None, 5)),
             124 => ok!(f.double(w, 6, Mem::None, 6)),
             // No word has these: with every value of the mask listed, the jump table
-            // needs no range check.
+            // needs no range check. An arm apart from GENERAL's, though the same: as one
+            // arm the loops measured 3 host instructions more per guest instruction.
             125 | 126 | 127 => match f.general(w, e) {
                 Ok(true) => {}
                 Ok(false) => leave!(Ok(Some(w))),
