@@ -1,5 +1,8 @@
 //! Instruction semantics. One `match` on the decoded [`Op`]; operand fields come from the
-//! instruction word.
+//! instruction word. The addressing modes and the instructions the run loop's fast path
+//! also runs (module `fast`) are written once, over the [`Core`] trait (registers, bus
+//! transfers, condition codes), which the executor ([`Exec`]) and the fast path each
+//! implement on their own state.
 //!
 //! VM2 specifics (hardware.md §1.1, after UKNCBTL):
 //! - word accesses ignore address bit 0;
@@ -22,12 +25,12 @@ use crate::timing;
 
 /// An operand location: a register or a memory address.
 #[derive(Clone, Copy)]
-enum Loc {
+pub(crate) enum Loc {
     Reg(usize),
     Mem(u16),
 }
 
-type R<T> = Result<T, Fault>;
+pub(crate) type R<T> = Result<T, Fault>;
 
 #[inline(always)]
 pub(crate) fn nz16(v: u16) -> u16 {
@@ -59,24 +62,53 @@ pub(crate) fn add16(d: u16, s: u16) -> (u16, u16) {
 
 /// The word instructions that combine source and destination, by index: 1 CMP, 2 BIT,
 /// 3 BIC, 4 BIS, 5 ADD, 6 SUB (0 is MOV, which does not read the destination: each
-/// caller stores it itself). Gives the word to store (none for CMP and BIT), the PS bits
-/// kept and the new N Z V C. One definition for the general executor and the fast forms.
+/// caller stores it itself). Gives the word to store (none for CMP and BIT) and the
+/// condition codes as [`Core::cc`] takes them (V C bits kept, N and Z as the result
+/// sign-extended, V and C). One definition for the general executor and the fast path.
 #[inline(always)]
-pub(crate) fn word_op(i: u8, s: u16, d: u16) -> (Option<u16>, u16, u16) {
+pub(crate) fn alu(i: u8, s: u16, d: u16) -> (Option<u16>, u16, u32, u16) {
     match i {
-        1 => (None, 0, sub16(s, d).1),
-        2 => (None, psw::C, nz16(s & d)),
-        3 => (Some(d & !s), psw::C, nz16(d & !s)),
-        4 => (Some(d | s), psw::C, nz16(d | s)),
+        1 => {
+            let (r, f) = sub16(s, d);
+            (None, 0, w32(r), f & 0o3)
+        }
+        2 => (None, psw::C, w32(s & d), 0),
+        3 => {
+            let r = d & !s;
+            (Some(r), psw::C, w32(r), 0)
+        }
+        4 => {
+            let r = d | s;
+            (Some(r), psw::C, w32(r), 0)
+        }
         5 => {
             let (r, f) = add16(d, s);
-            (Some(r), 0, nz16(r) | f)
+            (Some(r), 0, w32(r), f)
         }
         _ => {
             let (r, f) = sub16(d, s);
-            (Some(r), 0, f)
+            (Some(r), 0, w32(r), f & 0o3)
         }
     }
+}
+
+/// A word result sign-extended: the N and Z that [`Core::cc`] takes from it (N bit 31, Z
+/// the low 16 bits zero).
+#[inline(always)]
+pub(crate) fn w32(v: u16) -> u32 {
+    v as i16 as i32 as u32
+}
+
+/// A byte result sign-extended, as [`w32`].
+#[inline(always)]
+pub(crate) fn b32(v: u8) -> u32 {
+    v as i8 as i32 as u32
+}
+
+/// PS bits N and Z of a [`w32`]-style result.
+#[inline(always)]
+pub(crate) fn nz_bits(nz: u32) -> u16 {
+    ((nz >> 31) as u16) << 3 | ((nz as u16 == 0) as u16) << 2
 }
 
 /// Whether the branch `op` is taken with the flags in `ps` (BR always).
@@ -103,7 +135,7 @@ pub(crate) const fn branch_taken(op: Op, ps: u16) -> bool {
     }
 }
 
-/// The [`word_op`] index of CMP, BIT, BIC, BIS, ADD and SUB.
+/// The [`alu`] index of CMP, BIT, BIC, BIS, ADD and SUB.
 #[inline(always)]
 pub(crate) fn word_op_index(op: Op) -> u8 {
     match op {
@@ -129,145 +161,489 @@ pub(crate) fn sub8(a: u8, b: u8) -> u16 {
     nz8(r) | v | c
 }
 
-impl Cpu {
-    #[inline(always)]
-    fn rd_w<B: Bus>(&mut self, bus: &mut B, addr: u16) -> R<u16> {
-        self.flag_io(addr);
-        self.cycles += B::WAIT_STATES;
-        Ok(bus.read_word(addr & !1, self.halt_mode(), self.cycles)?)
-    }
+/// The CPU state an instruction works on, as the general executor ([`Exec`]: the [`Cpu`]
+/// and its bus) and the fast path (module `fast`: locals of its loop) each hold it. The
+/// operand flow and the instructions both of them run ([`Core::operate`]) are written
+/// once, here, over it; each holder gives its own register file, bus transfers (with their
+/// wait states and the I/O-page flag) and condition codes.
+pub(crate) trait Core {
+    /// Register `i`, 7 being the PC.
+    fn reg(&self, i: usize) -> u16;
+    /// Sets register `i`.
+    fn set(&mut self, i: usize, v: u16);
+    /// Reads a word (address bit 0 ignored).
+    fn rd_w(&mut self, a: u16) -> R<u16>;
+    /// Writes a word (address bit 0 ignored).
+    fn wr_w(&mut self, a: u16, v: u16) -> R<()>;
+    /// Reads a byte.
+    fn rd_b(&mut self, a: u16) -> R<u8>;
+    /// Writes a byte.
+    fn wr_b(&mut self, a: u16, v: u8) -> R<()>;
+    /// The whole PS.
+    fn psw(&self) -> u16;
+    /// Sets the PS's condition codes and the rest as `p` (CCC and SCC only change the
+    /// former).
+    fn set_psw(&mut self, p: u16);
+    /// Sets N and Z from `nz` (a result sign-extended, [`w32`] or [`b32`]) and V and C to
+    /// `vc`, keeping the V or C bits of `keep`.
+    fn cc(&mut self, keep: u16, nz: u32, vc: u16);
+    /// The C bit as PS bit 0.
+    fn carry(&self) -> u16;
+    /// The N bit.
+    fn negative(&self) -> bool;
+    /// The clock, for the extras the decode table's cost does not include.
+    fn clock(&mut self) -> &mut u64;
 
     #[inline(always)]
-    fn wr_w<B: Bus>(&mut self, bus: &mut B, addr: u16, v: u16) -> R<()> {
-        self.flag_io(addr);
-        self.cycles += B::WAIT_STATES;
-        Ok(bus.write_word(addr & !1, v, self.halt_mode(), self.cycles)?)
-    }
-
-    #[inline(always)]
-    fn rd_b<B: Bus>(&mut self, bus: &mut B, addr: u16) -> R<u8> {
-        self.flag_io(addr);
-        self.cycles += B::WAIT_STATES;
-        Ok(bus.read_byte(addr, self.halt_mode(), self.cycles)?)
-    }
-
-    #[inline(always)]
-    fn wr_b<B: Bus>(&mut self, bus: &mut B, addr: u16, v: u8) -> R<()> {
-        self.flag_io(addr);
-        self.cycles += B::WAIT_STATES;
-        Ok(bus.write_byte(addr, v, self.halt_mode(), self.cycles)?)
-    }
-
-    #[inline(always)]
-    fn fetch<B: Bus>(&mut self, bus: &mut B) -> R<u16> {
-        let pc = self.r[7];
-        let w = self.rd_w(bus, pc)?;
-        self.r[7] = pc.wrapping_add(2);
+    fn fetch(&mut self) -> R<u16> {
+        let pc = self.reg(7);
+        let w = self.rd_w(pc)?;
+        self.set(7, pc.wrapping_add(2));
         Ok(w)
     }
 
     /// Effective address for modes 1-7. `step` is 1 for byte operands on R0-R5.
     #[inline(always)]
-    fn ea<B: Bus>(&mut self, bus: &mut B, mode: u16, r: usize, step: u16) -> R<u16> {
+    fn ea(&mut self, mode: u16, r: usize, step: u16) -> R<u16> {
         Ok(match mode {
-            1 => self.r[r],
+            1 => self.reg(r),
             2 => {
-                let a = self.r[r];
-                self.r[r] = a.wrapping_add(step);
+                let a = self.reg(r);
+                self.set(r, a.wrapping_add(step));
                 a
             }
             3 => {
-                let a = self.r[r];
-                self.r[r] = a.wrapping_add(2);
-                self.rd_w(bus, a)?
+                let a = self.reg(r);
+                self.set(r, a.wrapping_add(2));
+                self.rd_w(a)?
             }
             4 => {
-                let a = self.r[r].wrapping_sub(step);
-                self.r[r] = a;
+                let a = self.reg(r).wrapping_sub(step);
+                self.set(r, a);
                 a
             }
             5 => {
-                let a = self.r[r].wrapping_sub(2);
-                self.r[r] = a;
-                self.rd_w(bus, a)?
+                let a = self.reg(r).wrapping_sub(2);
+                self.set(r, a);
+                self.rd_w(a)?
             }
             6 => {
-                let x = self.fetch(bus)?;
-                self.r[r].wrapping_add(x)
+                let x = self.fetch()?;
+                self.reg(r).wrapping_add(x)
             }
             _ => {
-                let x = self.fetch(bus)?;
-                let a = self.r[r].wrapping_add(x);
-                self.rd_w(bus, a)?
+                let x = self.fetch()?;
+                let a = self.reg(r).wrapping_add(x);
+                self.rd_w(a)?
             }
         })
     }
 
     #[inline(always)]
-    fn loc_w<B: Bus>(&mut self, bus: &mut B, mode: u16, r: usize) -> R<Loc> {
+    fn loc_w(&mut self, mode: u16, r: usize) -> R<Loc> {
         if mode == 0 {
             Ok(Loc::Reg(r))
         } else {
-            Ok(Loc::Mem(self.ea(bus, mode, r, 2)?))
+            Ok(Loc::Mem(self.ea(mode, r, 2)?))
         }
     }
 
     #[inline(always)]
-    fn loc_b<B: Bus>(&mut self, bus: &mut B, mode: u16, r: usize) -> R<Loc> {
+    fn loc_b(&mut self, mode: u16, r: usize) -> R<Loc> {
         if mode == 0 {
             Ok(Loc::Reg(r))
         } else {
             let step = if r < 6 { 1 } else { 2 };
-            Ok(Loc::Mem(self.ea(bus, mode, r, step)?))
+            Ok(Loc::Mem(self.ea(mode, r, step)?))
         }
     }
 
     #[inline(always)]
-    fn get_w<B: Bus>(&mut self, bus: &mut B, l: Loc) -> R<u16> {
+    fn get_w(&mut self, l: Loc) -> R<u16> {
         match l {
-            Loc::Reg(r) => Ok(self.r[r]),
-            Loc::Mem(a) => self.rd_w(bus, a),
+            Loc::Reg(r) => Ok(self.reg(r)),
+            Loc::Mem(a) => self.rd_w(a),
         }
     }
 
     #[inline(always)]
-    fn put_w<B: Bus>(&mut self, bus: &mut B, l: Loc, v: u16) -> R<()> {
+    fn put_w(&mut self, l: Loc, v: u16) -> R<()> {
         match l {
             Loc::Reg(r) => {
-                self.r[r] = v;
+                self.set(r, v);
                 Ok(())
             }
-            Loc::Mem(a) => self.wr_w(bus, a, v),
+            Loc::Mem(a) => self.wr_w(a, v),
         }
     }
 
     #[inline(always)]
-    fn get_b<B: Bus>(&mut self, bus: &mut B, l: Loc) -> R<u8> {
+    fn get_b(&mut self, l: Loc) -> R<u8> {
         match l {
-            Loc::Reg(r) => Ok(self.r[r] as u8),
-            Loc::Mem(a) => self.rd_b(bus, a),
+            Loc::Reg(r) => Ok(self.reg(r) as u8),
+            Loc::Mem(a) => self.rd_b(a),
         }
     }
 
     /// Stores a byte into the low half of a register or into memory.
     #[inline(always)]
-    fn put_b<B: Bus>(&mut self, bus: &mut B, l: Loc, v: u8) -> R<()> {
+    fn put_b(&mut self, l: Loc, v: u8) -> R<()> {
         match l {
             Loc::Reg(r) => {
-                self.r[r] = (self.r[r] & 0xff00) | v as u16;
+                let old = self.reg(r);
+                self.set(r, (old & 0xff00) | v as u16);
                 Ok(())
             }
-            Loc::Mem(a) => self.wr_b(bus, a, v),
+            Loc::Mem(a) => self.wr_b(a, v),
         }
     }
 
     /// A byte write that first reads the byte, as the VM2 does for MOVB, CLRB and MFPS.
     #[inline(always)]
-    fn put_b_rmw<B: Bus>(&mut self, bus: &mut B, l: Loc, v: u8) -> R<()> {
+    fn put_b_rmw(&mut self, l: Loc, v: u8) -> R<()> {
         if let Loc::Mem(a) = l {
-            self.rd_b(bus, a)?;
+            self.rd_b(a)?;
         }
-        self.put_b(bus, l, v)
+        self.put_b(l, v)
+    }
+
+    #[inline(always)]
+    fn branch(&mut self, w: u16, cond: bool) {
+        if cond {
+            let off = (w as u8 as i8 as i16 as u16).wrapping_mul(2);
+            let pc = self.reg(7);
+            self.set(7, pc.wrapping_add(off));
+            *self.clock() += timing::BRANCH_TAKEN_EXTRA as u64;
+        }
+    }
+
+    #[inline(always)]
+    fn pop(&mut self) -> R<u16> {
+        let sp = self.reg(6);
+        let v = self.rd_w(sp)?;
+        self.set(6, sp.wrapping_add(2));
+        Ok(v)
+    }
+
+    #[inline(always)]
+    fn push(&mut self, v: u16) -> R<()> {
+        let sp = self.reg(6).wrapping_sub(2);
+        self.set(6, sp);
+        self.wr_w(sp, v)
+    }
+
+    /// The instructions that can neither change PS bits 4-8 nor take a trap by themselves
+    /// (a bus error, and JMP or JSR to a register, aside), in any addressing mode, the
+    /// decode table's cost already charged: the double- and single-operand word and byte
+    /// instructions, MFPS, XOR, SOB, the branches, JMP, JSR, RTS, MARK and the
+    /// condition-code operators. False for any other `op`, with nothing done.
+    #[inline(always)]
+    fn operate(&mut self, w: u16, op: Op) -> R<bool> {
+        let dm = (w >> 3) & 7;
+        let dr = (w & 7) as usize;
+        let sm = (w >> 9) & 7;
+        let sr = ((w >> 6) & 7) as usize;
+        match op {
+            // ---- double operand, word ----
+            Op::Mov => {
+                let s = if sm == 0 {
+                    self.reg(sr)
+                } else {
+                    let a = self.ea(sm, sr, 2)?;
+                    self.rd_w(a)?
+                };
+                let d = self.loc_w(dm, dr)?;
+                self.put_w(d, s)?;
+                self.cc(psw::C, w32(s), 0);
+            }
+            Op::Cmp | Op::Bit | Op::Bic | Op::Bis | Op::Add | Op::Sub => {
+                let sl = self.loc_w(sm, sr)?;
+                let s = self.get_w(sl)?;
+                let dl = self.loc_w(dm, dr)?;
+                let d = self.get_w(dl)?;
+                let (r, keep, nz, vc) = alu(word_op_index(op), s, d);
+                if let Some(r) = r {
+                    self.put_w(dl, r)?;
+                }
+                self.cc(keep, nz, vc);
+            }
+            // ---- double operand, byte ----
+            Op::Movb => {
+                let sl = self.loc_b(sm, sr)?;
+                let s = self.get_b(sl)?;
+                let dl = self.loc_b(dm, dr)?;
+                match dl {
+                    Loc::Reg(r) => self.set(r, s as i8 as i16 as u16),
+                    Loc::Mem(_) => self.put_b_rmw(dl, s)?,
+                }
+                self.cc(psw::C, b32(s), 0);
+            }
+            Op::Cmpb | Op::Bitb => {
+                let sl = self.loc_b(sm, sr)?;
+                let s = self.get_b(sl)?;
+                let dl = self.loc_b(dm, dr)?;
+                let d = self.get_b(dl)?;
+                if op == Op::Cmpb {
+                    self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
+                } else {
+                    self.cc(psw::C, b32(s & d), 0);
+                }
+            }
+            Op::Bicb | Op::Bisb => {
+                let sl = self.loc_b(sm, sr)?;
+                let s = self.get_b(sl)?;
+                let dl = self.loc_b(dm, dr)?;
+                let d = self.get_b(dl)?;
+                let r = if op == Op::Bicb { d & !s } else { d | s };
+                self.put_b(dl, r)?;
+                self.cc(psw::C, b32(r), 0);
+            }
+            // ---- single operand, word ----
+            Op::Clr => {
+                let l = self.loc_w(dm, dr)?;
+                self.put_w(l, 0)?;
+                self.cc(0, 0, 0);
+            }
+            Op::Tst => {
+                let l = self.loc_w(dm, dr)?;
+                let d = self.get_w(l)?;
+                self.cc(0, w32(d), 0);
+            }
+            Op::Com
+            | Op::Inc
+            | Op::Dec
+            | Op::Neg
+            | Op::Adc
+            | Op::Sbc
+            | Op::Ror
+            | Op::Rol
+            | Op::Asr
+            | Op::Asl => {
+                let l = self.loc_w(dm, dr)?;
+                let d = self.get_w(l)?;
+                let c_in = self.carry();
+                let (r, vc) = single_word(op, d, c_in);
+                self.put_w(l, r)?;
+                self.cc(0, w32(r), vc);
+            }
+            Op::Swab => {
+                let l = self.loc_w(dm, dr)?;
+                let d = self.get_w(l)?;
+                let r = d.rotate_left(8);
+                self.put_w(l, r)?;
+                self.cc(0, b32(r as u8), 0);
+            }
+            Op::Sxt => {
+                // N unchanged, Z its complement: the result's own N and Z.
+                let r = if self.negative() { 0xffff } else { 0 };
+                let l = self.loc_w(dm, dr)?;
+                self.put_w(l, r)?;
+                self.cc(psw::C, w32(r), 0);
+            }
+            // ---- single operand, byte ----
+            Op::Clrb => {
+                let l = self.loc_b(dm, dr)?;
+                self.put_b_rmw(l, 0)?;
+                self.cc(0, 0, 0);
+            }
+            Op::Tstb => {
+                let l = self.loc_b(dm, dr)?;
+                let d = self.get_b(l)?;
+                self.cc(0, b32(d), 0);
+            }
+            Op::Comb
+            | Op::Incb
+            | Op::Decb
+            | Op::Negb
+            | Op::Adcb
+            | Op::Sbcb
+            | Op::Rorb
+            | Op::Rolb
+            | Op::Asrb
+            | Op::Aslb => {
+                let l = self.loc_b(dm, dr)?;
+                let d = self.get_b(l)?;
+                let c_in = self.carry();
+                let (r, vc) = single_byte(op, d, c_in);
+                self.put_b(l, r)?;
+                self.cc(0, b32(r), vc);
+            }
+            Op::Mfps => {
+                let v = self.psw() as u8;
+                let l = self.loc_b(dm, dr)?;
+                match l {
+                    Loc::Reg(r) => self.set(r, v as i8 as i16 as u16),
+                    Loc::Mem(_) => self.put_b_rmw(l, v)?,
+                }
+                self.cc(psw::C, b32(v), 0);
+            }
+            Op::Xor => {
+                let s = self.reg(sr);
+                let l = self.loc_w(dm, dr)?;
+                let d = self.get_w(l)?;
+                let r = d ^ s;
+                self.put_w(l, r)?;
+                self.cc(psw::C, w32(r), 0);
+            }
+            Op::Sob => {
+                let v = self.reg(sr).wrapping_sub(1);
+                self.set(sr, v);
+                if v != 0 {
+                    let pc = self.reg(7);
+                    self.set(7, pc.wrapping_sub((w & 0o77) * 2));
+                } else {
+                    *self.clock() -= timing::SOB_EXIT_SAVES as u64;
+                }
+            }
+            // ---- branches ----
+            Op::Br
+            | Op::Bne
+            | Op::Beq
+            | Op::Bpl
+            | Op::Bmi
+            | Op::Bvc
+            | Op::Bvs
+            | Op::Bcc
+            | Op::Bcs
+            | Op::Bge
+            | Op::Blt
+            | Op::Bgt
+            | Op::Ble
+            | Op::Bhi
+            | Op::Blos => {
+                let taken = branch_taken(op, self.psw());
+                self.branch(w, taken);
+            }
+            // ---- control ----
+            Op::Jmp => {
+                if dm == 0 {
+                    return Err(Fault::Illegal);
+                }
+                let a = self.ea(dm, dr, 2)?;
+                self.set(7, a);
+            }
+            Op::Jsr => {
+                if dm == 0 {
+                    return Err(Fault::Illegal);
+                }
+                let a = self.ea(dm, dr, 2)?;
+                let v = self.reg(sr);
+                self.push(v)?;
+                let link = self.reg(7);
+                self.set(sr, link);
+                self.set(7, a);
+            }
+            Op::Rts => {
+                let target = self.reg(dr);
+                self.set(7, target);
+                let v = self.pop()?;
+                self.set(dr, v);
+            }
+            Op::Mark => {
+                let pc = self.reg(7);
+                self.set(6, pc.wrapping_add((w & 0o77) * 2));
+                let r5 = self.reg(5);
+                self.set(7, r5);
+                let v = self.pop()?;
+                self.set(5, v);
+            }
+            Op::Ccc => {
+                let bits = w & 0o17;
+                let p = self.psw();
+                self.set_psw(if w & 0o20 != 0 { p | bits } else { p & !bits });
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}
+
+/// The general executor's [`Core`]: the CPU's own registers and PS, and its bus in the
+/// address space of its mode.
+pub(crate) struct Exec<'a, B: Bus> {
+    cpu: &'a mut Cpu,
+    bus: &'a mut B,
+}
+
+impl<B: Bus> Core for Exec<'_, B> {
+    #[inline(always)]
+    fn reg(&self, i: usize) -> u16 {
+        self.cpu.r[i]
+    }
+
+    #[inline(always)]
+    fn set(&mut self, i: usize, v: u16) {
+        self.cpu.r[i] = v;
+    }
+
+    #[inline(always)]
+    fn rd_w(&mut self, a: u16) -> R<u16> {
+        let c = &mut *self.cpu;
+        c.flag_io(a);
+        c.cycles += B::WAIT_STATES;
+        Ok(self.bus.read_word(a & !1, c.halt_mode(), c.cycles)?)
+    }
+
+    #[inline(always)]
+    fn wr_w(&mut self, a: u16, v: u16) -> R<()> {
+        let c = &mut *self.cpu;
+        c.flag_io(a);
+        c.cycles += B::WAIT_STATES;
+        Ok(self.bus.write_word(a & !1, v, c.halt_mode(), c.cycles)?)
+    }
+
+    #[inline(always)]
+    fn rd_b(&mut self, a: u16) -> R<u8> {
+        let c = &mut *self.cpu;
+        c.flag_io(a);
+        c.cycles += B::WAIT_STATES;
+        Ok(self.bus.read_byte(a, c.halt_mode(), c.cycles)?)
+    }
+
+    #[inline(always)]
+    fn wr_b(&mut self, a: u16, v: u8) -> R<()> {
+        let c = &mut *self.cpu;
+        c.flag_io(a);
+        c.cycles += B::WAIT_STATES;
+        Ok(self.bus.write_byte(a, v, c.halt_mode(), c.cycles)?)
+    }
+
+    #[inline(always)]
+    fn psw(&self) -> u16 {
+        self.cpu.ps
+    }
+
+    #[inline(always)]
+    fn set_psw(&mut self, p: u16) {
+        self.cpu.ps = p;
+    }
+
+    #[inline(always)]
+    fn cc(&mut self, keep: u16, nz: u32, vc: u16) {
+        self.cpu.flags(keep, nz_bits(nz) | vc);
+    }
+
+    #[inline(always)]
+    fn carry(&self) -> u16 {
+        self.cpu.ps & psw::C
+    }
+
+    #[inline(always)]
+    fn negative(&self) -> bool {
+        self.cpu.ps & psw::N != 0
+    }
+
+    #[inline(always)]
+    fn clock(&mut self) -> &mut u64 {
+        &mut self.cpu.cycles
+    }
+}
+
+impl Cpu {
+    /// The CPU and `bus` as the shared operand flow's [`Core`].
+    #[inline(always)]
+    fn core<'a, B: Bus>(&'a mut self, bus: &'a mut B) -> Exec<'a, B> {
+        Exec { cpu: self, bus }
     }
 
     #[inline(always)]
@@ -280,33 +656,11 @@ impl Cpu {
         self.cycles += t as u64;
     }
 
-    #[inline(always)]
-    fn branch(&mut self, word: u16, cond: bool) {
-        if cond {
-            let off = (word as u8 as i8 as i16 as u16).wrapping_mul(2);
-            self.r[7] = self.r[7].wrapping_add(off);
-            self.charge(timing::BRANCH_TAKEN_EXTRA);
-        }
-    }
-
-    fn pop<B: Bus>(&mut self, bus: &mut B) -> R<u16> {
-        let sp = self.r[6];
-        let v = self.rd_w(bus, sp)?;
-        self.r[6] = sp.wrapping_add(2);
-        Ok(v)
-    }
-
-    fn push<B: Bus>(&mut self, bus: &mut B, v: u16) -> R<()> {
-        let sp = self.r[6].wrapping_sub(2);
-        self.r[6] = sp;
-        self.wr_w(bus, sp, v)
-    }
-
     /// RTI and RTT: pop PC, then PS with the VM2's loading rule.
     fn return_from_interrupt<B: Bus>(&mut self, bus: &mut B) -> R<()> {
-        let pc = self.pop(bus)?;
+        let pc = self.core(bus).pop()?;
         self.r[7] = pc;
-        let ps = self.pop(bus)?;
+        let ps = self.core(bus).pop()?;
         if pc >= 0o160000 {
             self.set_ps(ps);
         } else {
@@ -329,75 +683,24 @@ impl Cpu {
         }
         let dm = (w >> 3) & 7;
         let dr = (w & 7) as usize;
-        let sm = (w >> 9) & 7;
         let sr = ((w >> 6) & 7) as usize;
         match op {
-            // ---- double operand, word ----
-            Op::Mov => {
-                let s = if sm == 0 {
-                    self.r[sr]
-                } else {
-                    let a = self.ea(bus, sm, sr, 2)?;
-                    self.rd_w(bus, a)?
-                };
-                let d = self.loc_w(bus, dm, dr)?;
-                self.put_w(bus, d, s)?;
-                self.flags(psw::C, nz16(s));
-            }
-            Op::Cmp | Op::Bit | Op::Bic | Op::Bis | Op::Add | Op::Sub => {
-                let sl = self.loc_w(bus, sm, sr)?;
-                let s = self.get_w(bus, sl)?;
-                let dl = self.loc_w(bus, dm, dr)?;
-                let d = self.get_w(bus, dl)?;
-                let (r, keep, f) = word_op(word_op_index(op), s, d);
-                if let Some(r) = r {
-                    self.put_w(bus, dl, r)?;
-                }
-                self.flags(keep, f);
-            }
-            // ---- double operand, byte ----
-            Op::Movb => {
-                let sl = self.loc_b(bus, sm, sr)?;
-                let s = self.get_b(bus, sl)?;
-                let dl = self.loc_b(bus, dm, dr)?;
-                match dl {
-                    Loc::Reg(r) => self.r[r] = s as i8 as i16 as u16,
-                    Loc::Mem(_) => self.put_b_rmw(bus, dl, s)?,
-                }
-                self.flags(psw::C, nz8(s));
-            }
-            Op::Cmpb | Op::Bitb => {
-                let sl = self.loc_b(bus, sm, sr)?;
-                let s = self.get_b(bus, sl)?;
-                let dl = self.loc_b(bus, dm, dr)?;
-                let d = self.get_b(bus, dl)?;
-                if op == Op::Cmpb {
-                    self.flags(0, sub8(s, d));
-                } else {
-                    self.flags(psw::C, nz8(s & d));
-                }
-            }
-            Op::Bicb | Op::Bisb => {
-                let sl = self.loc_b(bus, sm, sr)?;
-                let s = self.get_b(bus, sl)?;
-                let dl = self.loc_b(bus, dm, dr)?;
-                let d = self.get_b(bus, dl)?;
-                let r = if op == Op::Bicb { d & !s } else { d | s };
-                self.put_b(bus, dl, r)?;
-                self.flags(psw::C, nz8(r));
-            }
-            // ---- single operand, word ----
-            Op::Clr => {
-                let l = self.loc_w(bus, dm, dr)?;
-                self.put_w(bus, l, 0)?;
-                self.flags(0, psw::Z);
-            }
-            Op::Tst => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let d = self.get_w(bus, l)?;
-                self.flags(0, nz16(d));
-            }
-            Op::Com
+            // The instructions the fast path runs too: their flow is shared.
+            Op::Mov
+            | Op::Cmp
+            | Op::Bit
+            | Op::Bic
+            | Op::Bis
+            | Op::Add
+            | Op::Sub
+            | Op::Movb
+            | Op::Cmpb
+            | Op::Bitb
+            | Op::Bicb
+            | Op::Bisb
+            | Op::Clr
+            | Op::Tst
+            | Op::Com
             | Op::Inc
             | Op::Dec
             | Op::Neg
@@ -406,39 +709,12 @@ impl Cpu {
             | Op::Ror
             | Op::Rol
             | Op::Asr
-            | Op::Asl => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let d = self.get_w(bus, l)?;
-                let c_in = self.ps & psw::C;
-                let (r, vc) = single_word(op, d, c_in);
-                self.put_w(bus, l, r)?;
-                self.flags(0, nz16(r) | vc);
-            }
-            Op::Swab => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let d = self.get_w(bus, l)?;
-                let r = d.rotate_left(8);
-                self.put_w(bus, l, r)?;
-                self.flags(0, nz8(r as u8));
-            }
-            Op::Sxt => {
-                let n = self.ps & psw::N != 0;
-                let l = self.loc_w(bus, dm, dr)?;
-                self.put_w(bus, l, if n { 0xffff } else { 0 })?;
-                self.flags(psw::N | psw::C, if n { 0 } else { psw::Z });
-            }
-            // ---- single operand, byte ----
-            Op::Clrb => {
-                let l = self.loc_b(bus, dm, dr)?;
-                self.put_b_rmw(bus, l, 0)?;
-                self.flags(0, psw::Z);
-            }
-            Op::Tstb => {
-                let l = self.loc_b(bus, dm, dr)?;
-                let d = self.get_b(bus, l)?;
-                self.flags(0, nz8(d));
-            }
-            Op::Comb
+            | Op::Asl
+            | Op::Swab
+            | Op::Sxt
+            | Op::Clrb
+            | Op::Tstb
+            | Op::Comb
             | Op::Incb
             | Op::Decb
             | Op::Negb
@@ -447,17 +723,36 @@ impl Cpu {
             | Op::Rorb
             | Op::Rolb
             | Op::Asrb
-            | Op::Aslb => {
-                let l = self.loc_b(bus, dm, dr)?;
-                let d = self.get_b(bus, l)?;
-                let c_in = self.ps & psw::C;
-                let (r, vc) = single_byte(op, d, c_in);
-                self.put_b(bus, l, r)?;
-                self.flags(0, nz8(r) | vc);
+            | Op::Aslb
+            | Op::Mfps
+            | Op::Xor
+            | Op::Sob
+            | Op::Br
+            | Op::Bne
+            | Op::Beq
+            | Op::Bpl
+            | Op::Bmi
+            | Op::Bvc
+            | Op::Bvs
+            | Op::Bcc
+            | Op::Bcs
+            | Op::Bge
+            | Op::Blt
+            | Op::Bgt
+            | Op::Ble
+            | Op::Bhi
+            | Op::Blos
+            | Op::Jmp
+            | Op::Jsr
+            | Op::Rts
+            | Op::Mark
+            | Op::Ccc => {
+                let done = self.core(bus).operate(w, op)?;
+                debug_assert!(done, "{op:?} is one of Core::operate's");
             }
             Op::Mtps => {
-                let l = self.loc_b(bus, dm, dr)?;
-                let s = self.get_b(bus, l)? as u16;
+                let l = self.core(bus).loc_b(dm, dr)?;
+                let s = self.core(bus).get_b(l)? as u16;
                 let ps = if self.halt_mode() {
                     (self.ps & 0o400) | s
                 } else {
@@ -465,19 +760,10 @@ impl Cpu {
                 };
                 self.set_ps(ps);
             }
-            Op::Mfps => {
-                let v = self.ps as u8;
-                let l = self.loc_b(bus, dm, dr)?;
-                match l {
-                    Loc::Reg(r) => self.r[r] = v as i8 as i16 as u16,
-                    Loc::Mem(_) => self.put_b_rmw(bus, l, v)?,
-                }
-                self.flags(psw::C, nz8(v));
-            }
             // ---- EIS ----
             Op::Mul => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let s = self.get_w(bus, l)? as i16 as i32;
+                let l = self.core(bus).loc_w(dm, dr)?;
+                let s = self.core(bus).get_w(l)? as i16 as i32;
                 let p = (self.r[sr] as i16 as i32) * s;
                 self.r[sr] = (p >> 16) as u16;
                 self.r[sr | 1] = p as u16;
@@ -487,8 +773,8 @@ impl Cpu {
                 self.flags(0, n | z | c);
             }
             Op::Div => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let s = self.get_w(bus, l)? as i16 as i32;
+                let l = self.core(bus).loc_w(dm, dr)?;
+                let s = self.core(bus).get_w(l)? as i16 as i32;
                 let dividend = (((self.r[sr] as u32) << 16) | self.r[sr | 1] as u32) as i32;
                 if s == 0 {
                     self.cycles += timing::DIV_BY_ZERO_EXTRA as u64;
@@ -510,8 +796,8 @@ impl Cpu {
                 }
             }
             Op::Ash => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let n = self.get_w(bus, l)? & 0o77;
+                let l = self.core(bus).loc_w(dm, dr)?;
+                let n = self.core(bus).get_w(l)? & 0o77;
                 let v = self.r[sr];
                 let (r, c, ov, _) = ash16(v, n);
                 self.r[sr] = r;
@@ -519,8 +805,8 @@ impl Cpu {
                 self.cycles += (timing::shift_steps(n) * timing::ASH_PER_SHIFT) as u64;
             }
             Op::Ashc => {
-                let l = self.loc_w(bus, dm, dr)?;
-                let n = self.get_w(bus, l)? & 0o77;
+                let l = self.core(bus).loc_w(dm, dr)?;
+                let n = self.core(bus).get_w(l)? & 0o77;
                 let v = ((self.r[sr] as u32) << 16) | self.r[sr | 1] as u32;
                 let (r, c, ov, _) = ash32(v, n);
                 self.r[sr] = (r >> 16) as u16;
@@ -529,23 +815,6 @@ impl Cpu {
                 let z_f = if r == 0 { psw::Z } else { 0 };
                 self.flags(0, n_f | z_f | c | ov);
                 self.cycles += (timing::shift_steps(n) * timing::ASHC_PER_SHIFT) as u64;
-            }
-            Op::Xor => {
-                let s = self.r[sr];
-                let l = self.loc_w(bus, dm, dr)?;
-                let d = self.get_w(bus, l)?;
-                let r = d ^ s;
-                self.put_w(bus, l, r)?;
-                self.flags(psw::C, nz16(r));
-            }
-            Op::Sob => {
-                let v = self.r[sr].wrapping_sub(1);
-                self.r[sr] = v;
-                if v != 0 {
-                    self.r[7] = self.r[7].wrapping_sub((w & 0o77) * 2);
-                } else {
-                    self.cycles -= timing::SOB_EXIT_SAVES as u64;
-                }
             }
             Op::Fis => {
                 // FIS enters HALT mode (vector 010) when SEL bit 7 is clear; with it set,
@@ -557,51 +826,6 @@ impl Cpu {
                 }
                 self.charge(timing::FIS_HALT_ENTRY);
                 self.enter_halt(bus, 0o010);
-            }
-            // ---- branches ----
-            Op::Br
-            | Op::Bne
-            | Op::Beq
-            | Op::Bpl
-            | Op::Bmi
-            | Op::Bvc
-            | Op::Bvs
-            | Op::Bcc
-            | Op::Bcs
-            | Op::Bge
-            | Op::Blt
-            | Op::Bgt
-            | Op::Ble
-            | Op::Bhi
-            | Op::Blos => self.branch(w, branch_taken(op, self.ps)),
-            // ---- control ----
-            Op::Jmp => {
-                if dm == 0 {
-                    return Err(Fault::Illegal);
-                }
-                let a = self.ea(bus, dm, dr, 2)?;
-                self.r[7] = a;
-            }
-            Op::Jsr => {
-                if dm == 0 {
-                    return Err(Fault::Illegal);
-                }
-                let a = self.ea(bus, dm, dr, 2)?;
-                let v = self.r[sr];
-                self.push(bus, v)?;
-                self.r[sr] = self.r[7];
-                self.r[7] = a;
-            }
-            Op::Rts => {
-                self.r[7] = self.r[dr];
-                let v = self.pop(bus)?;
-                self.r[dr] = v;
-            }
-            Op::Mark => {
-                self.r[6] = self.r[7].wrapping_add((w & 0o77) * 2);
-                self.r[7] = self.r[5];
-                let v = self.pop(bus)?;
-                self.r[5] = v;
             }
             Op::Emt | Op::Trap | Op::Iot | Op::Bpt => {
                 let vector = match op {
@@ -646,14 +870,6 @@ impl Cpu {
                 self.evnt = false;
                 bus.reset(self.cycles);
                 self.notify();
-            }
-            Op::Ccc => {
-                let bits = w & 0o17;
-                if w & 0o20 != 0 {
-                    self.ps |= bits;
-                } else {
-                    self.ps &= !bits;
-                }
             }
             // ---- HALT mode only ----
             Op::Start | Op::Step => {
@@ -737,34 +953,31 @@ impl Cpu {
             self.r[sr]
         } else {
             let a = self.r[sr];
-            self.rd_w(bus, a)?
+            self.core(bus).rd_w(a)?
         };
         let dmem = w & 0o70 != 0;
         let da = self.r[dr];
+        let mut x = self.core(bus);
         if fast == Fast::MOV {
             if dmem {
-                self.wr_w(bus, da, s)?;
+                x.wr_w(da, s)?;
             } else {
-                self.r[dr] = s;
+                x.set(dr, s);
             }
-            self.flags(psw::C, nz16(s));
+            x.cc(psw::C, w32(s), 0);
             return Ok(());
         }
-        let d = if dmem {
-            self.rd_w(bus, da)?
-        } else {
-            self.r[dr]
-        };
-        // `Fast` numbers MOV..SUB from 1, `word_op` from 0.
-        let (r, keep, f) = word_op(fast - Fast::MOV, s, d);
+        let d = if dmem { x.rd_w(da)? } else { x.reg(dr) };
+        // `Fast` numbers MOV..SUB from 1, `alu` from 0.
+        let (r, keep, nz, vc) = alu(fast - Fast::MOV, s, d);
         if let Some(r) = r {
             if dmem {
-                self.wr_w(bus, da, r)?;
+                x.wr_w(da, r)?;
             } else {
-                self.r[dr] = r;
+                x.set(dr, r);
             }
         }
-        self.flags(keep, f);
+        x.cc(keep, nz, vc);
         Ok(())
     }
 

@@ -16,8 +16,9 @@
 //! and destination register), `(R)`, `#n` and the relative `A`, the byte double-operand
 //! ones (MOVB CMPB BITB BICB BISB) on the same, the word and byte single-operand ones on `R` and `(R)`, SOB (a
 //! handler per register), the branches, the condition-code operators, `JSR R,@#A` and RTS;
-//! any other mode goes through the general arm (this module's copy of the executor's
-//! operand flow, out of line).
+//! any other mode goes through the general arm: the executor's own operand flow and
+//! instructions ([`Core::operate`], written once over the [`Core`] trait that both this
+//! loop's state and the executor's implement), out of line.
 //!
 //! How the loop is kept short (each measured with cachegrind's host instruction count per
 //! guest instruction, which the host load does not disturb): the loop is a function of its
@@ -86,7 +87,7 @@
 
 use crate::cpu::{Bus, BusError, Cpu, Fault, psw};
 use crate::decode::{Entry, Op};
-use crate::execute::{add16, branch_taken, single_byte, single_word, sub8, sub16, word_op_index};
+use crate::execute::{Core, Loc, R, alu, b32, nz_bits, single_byte, single_word, sub8, w32};
 use crate::timing;
 
 /// The fast path's handlers, one per decode-table [`Entry::kind`]: what the word's
@@ -261,49 +262,6 @@ pub(crate) mod kind {
     }
 }
 
-/// A word double-operand operation, `kind::DOUBLE[i]` for `i` 1-6 (CMP BIT BIC BIS ADD SUB,
-/// the executor's `word_op` order): the word to store (none for CMP and BIT) and the
-/// condition codes, as [`Fast::cc`] takes them (kept bits, N and Z, V and C). Written here
-/// rather than through `word_op`, whose N Z V C result the fast path would take apart.
-#[inline(always)]
-fn alu(i: u8, s: u16, d: u16) -> (Option<u16>, u16, u32, u16) {
-    match i {
-        1 => {
-            let (r, f) = sub16(s, d);
-            (None, 0, w32(r), f & 0o3)
-        }
-        2 => (None, psw::C, w32(s & d), 0),
-        3 => {
-            let r = d & !s;
-            (Some(r), psw::C, w32(r), 0)
-        }
-        4 => {
-            let r = d | s;
-            (Some(r), psw::C, w32(r), 0)
-        }
-        5 => {
-            let (r, f) = add16(d, s);
-            (Some(r), 0, w32(r), f)
-        }
-        _ => {
-            let (r, f) = sub16(d, s);
-            (Some(r), 0, w32(r), f & 0o3)
-        }
-    }
-}
-
-/// A word result sign-extended: the [`Fast::nz`] it sets.
-#[inline(always)]
-fn w32(v: u16) -> u32 {
-    v as i16 as i32 as u32
-}
-
-/// A byte result sign-extended: the [`Fast::nz`] it sets.
-#[inline(always)]
-fn b32(v: u8) -> u32 {
-    v as i8 as i32 as u32
-}
-
 /// The [`Fast::nz`] of PS bits N and Z (`p`'s other bits ignored).
 #[inline(always)]
 fn nz_of(p: u16) -> u32 {
@@ -312,8 +270,6 @@ fn nz_of(p: u16) -> u32 {
 
 /// First address of the I/O page (USER space).
 const IO_PAGE: u16 = 0o160000;
-
-type R<T> = Result<T, Fault>;
 
 /// Which operands of a [`Fast::double`] form are `(R)`.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -324,13 +280,6 @@ enum Mem {
     Src,
     /// The destination, and the source if its mode says so.
     Dst,
-}
-
-/// An operand location: a register or a memory address.
-#[derive(Clone, Copy)]
-enum Loc {
-    Reg(usize),
-    Mem(u16),
 }
 
 /// The CPU state the fast path works on, copied out of [`Cpu`] and back.
@@ -357,7 +306,7 @@ struct Fast<'a, B: Bus> {
     io: bool,
 }
 
-impl<B: Bus> Fast<'_, B> {
+impl<B: Bus> Core for Fast<'_, B> {
     #[inline(always)]
     fn reg(&self, i: usize) -> u16 {
         if i == 7 { self.pc } else { self.r[i] }
@@ -370,14 +319,6 @@ impl<B: Bus> Fast<'_, B> {
         } else {
             self.r[i] = v;
         }
-    }
-
-    /// An access to the I/O page: the batch ends after this instruction (`limit`), and the
-    /// CPU re-reads its interrupt lines (`io`).
-    #[inline(always)]
-    fn flag_io(&mut self) {
-        self.io = true;
-        self.limit = 0;
     }
 
     // Each access is the same bus call whatever the address; the branch on the I/O page
@@ -429,136 +370,45 @@ impl<B: Bus> Fast<'_, B> {
     }
 
     #[inline(always)]
-    fn fetch(&mut self) -> R<u16> {
-        let pc = self.pc;
-        let w = self.rd_w(pc)?;
-        self.pc = pc.wrapping_add(2);
-        Ok(w)
-    }
-
-    /// Effective address for modes 1-7 (the general executor's `ea`).
-    #[inline(always)]
-    fn ea(&mut self, mode: u16, r: usize, step: u16) -> R<u16> {
-        Ok(match mode {
-            1 => self.reg(r),
-            2 => {
-                let a = self.reg(r);
-                self.set(r, a.wrapping_add(step));
-                a
-            }
-            3 => {
-                let a = self.reg(r);
-                self.set(r, a.wrapping_add(2));
-                self.rd_w(a)?
-            }
-            4 => {
-                let a = self.reg(r).wrapping_sub(step);
-                self.set(r, a);
-                a
-            }
-            5 => {
-                let a = self.reg(r).wrapping_sub(2);
-                self.set(r, a);
-                self.rd_w(a)?
-            }
-            6 => {
-                let x = self.fetch()?;
-                self.reg(r).wrapping_add(x)
-            }
-            _ => {
-                let x = self.fetch()?;
-                let a = self.reg(r).wrapping_add(x);
-                self.rd_w(a)?
-            }
-        })
+    fn psw(&self) -> u16 {
+        self.ps | nz_bits(self.nz)
     }
 
     #[inline(always)]
-    fn loc_w(&mut self, mode: u16, r: usize) -> R<Loc> {
-        if mode == 0 {
-            Ok(Loc::Reg(r))
-        } else {
-            Ok(Loc::Mem(self.ea(mode, r, 2)?))
-        }
+    fn set_psw(&mut self, p: u16) {
+        self.ps = p & !(psw::N | psw::Z);
+        self.nz = nz_of(p);
     }
 
-    #[inline(always)]
-    fn loc_b(&mut self, mode: u16, r: usize) -> R<Loc> {
-        if mode == 0 {
-            Ok(Loc::Reg(r))
-        } else {
-            let step = if r < 6 { 1 } else { 2 };
-            Ok(Loc::Mem(self.ea(mode, r, step)?))
-        }
-    }
-
-    #[inline(always)]
-    fn get_w(&mut self, l: Loc) -> R<u16> {
-        match l {
-            Loc::Reg(r) => Ok(self.reg(r)),
-            Loc::Mem(a) => self.rd_w(a),
-        }
-    }
-
-    #[inline(always)]
-    fn put_w(&mut self, l: Loc, v: u16) -> R<()> {
-        match l {
-            Loc::Reg(r) => {
-                self.set(r, v);
-                Ok(())
-            }
-            Loc::Mem(a) => self.wr_w(a, v),
-        }
-    }
-
-    #[inline(always)]
-    fn get_b(&mut self, l: Loc) -> R<u8> {
-        match l {
-            Loc::Reg(r) => Ok(self.reg(r) as u8),
-            Loc::Mem(a) => self.rd_b(a),
-        }
-    }
-
-    #[inline(always)]
-    fn put_b(&mut self, l: Loc, v: u8) -> R<()> {
-        match l {
-            Loc::Reg(r) => {
-                let old = self.reg(r);
-                self.set(r, (old & 0xff00) | v as u16);
-                Ok(())
-            }
-            Loc::Mem(a) => self.wr_b(a, v),
-        }
-    }
-
-    /// A byte write that first reads the byte (MOVB, CLRB, MFPS), as the VM2 does.
-    #[inline(always)]
-    fn put_b_rmw(&mut self, l: Loc, v: u8) -> R<()> {
-        if let Loc::Mem(a) = l {
-            self.rd_b(a)?;
-        }
-        self.put_b(l, v)
-    }
-
-    /// Sets N and Z from `nz` (a result sign-extended, [`w32`] or [`b32`]) and V and C to
-    /// `vc`, keeping the V or C bits of `keep`.
     #[inline(always)]
     fn cc(&mut self, keep: u16, nz: u32, vc: u16) {
         self.nz = nz;
         self.ps = (self.ps & (keep | !0o3)) | vc;
     }
 
-    /// The whole PS.
     #[inline(always)]
-    fn psw(&self) -> u16 {
-        self.ps | ((self.nz >> 31) as u16) << 3 | ((self.nz as u16 == 0) as u16) << 2
+    fn carry(&self) -> u16 {
+        self.ps & psw::C
     }
 
-    /// Sets the whole PS.
     #[inline(always)]
-    fn set_psw(&mut self, p: u16) {
-        self.ps = p & !(psw::N | psw::Z);
-        self.nz = nz_of(p);
+    fn negative(&self) -> bool {
+        (self.nz as i32) < 0
+    }
+
+    #[inline(always)]
+    fn clock(&mut self) -> &mut u64 {
+        &mut self.cycles
+    }
+}
+
+impl<B: Bus> Fast<'_, B> {
+    /// An access to the I/O page: the batch ends after this instruction (`limit`), and the
+    /// CPU re-reads its interrupt lines (`io`).
+    #[inline(always)]
+    fn flag_io(&mut self) {
+        self.io = true;
+        self.limit = 0;
     }
 
     /// Whether branch condition `c` (the index in [`kind::BRANCHES`]) holds: looked up by
@@ -566,15 +416,6 @@ impl<B: Bus> Fast<'_, B> {
     #[inline(always)]
     fn taken(&self, c: u8) -> bool {
         kind::COND[c as usize] >> (self.psw() & 0o17) & 1 != 0
-    }
-
-    #[inline(always)]
-    fn branch(&mut self, w: u16, cond: bool) {
-        if cond {
-            let off = (w as u8 as i8 as i16 as u16).wrapping_mul(2);
-            self.pc = self.pc.wrapping_add(off);
-            self.cycles += timing::BRANCH_TAKEN_EXTRA as u64;
-        }
     }
 
     /// SOB on register `sr`.
@@ -587,14 +428,6 @@ impl<B: Bus> Fast<'_, B> {
         } else {
             self.cycles -= timing::SOB_EXIT_SAVES as u64;
         }
-    }
-
-    #[inline(always)]
-    fn pop(&mut self) -> R<u16> {
-        let sp = self.r[6];
-        let v = self.rd_w(sp)?;
-        self.r[6] = sp.wrapping_add(2);
-        Ok(v)
     }
 
     /// A word double-operand instruction (`kind::DOUBLE[i]`) on R0-R6, each operand in
@@ -797,219 +630,16 @@ impl<B: Bus> Fast<'_, B> {
         done
     }
 
-    /// [`Fast::exec`] for [`kind::GENERAL`] words, the cost already charged.
+    /// A [`kind::GENERAL`] word, the cost already charged: the executor's flow for the
+    /// instructions the fast path runs ([`Core::operate`]); false, with the cost given
+    /// back, for any other.
     #[inline(always)]
     fn exec_general(&mut self, w: u16, e: Entry) -> R<bool> {
-        let op = e.op;
-        let dm = (w >> 3) & 7;
-        let dr = (w & 7) as usize;
-        let sm = (w >> 9) & 7;
-        let sr = ((w >> 6) & 7) as usize;
-        match op {
-            Op::Mov => {
-                let s = if sm == 0 {
-                    self.reg(sr)
-                } else {
-                    let a = self.ea(sm, sr, 2)?;
-                    self.rd_w(a)?
-                };
-                let d = self.loc_w(dm, dr)?;
-                self.put_w(d, s)?;
-                self.cc(psw::C, w32(s), 0);
-            }
-            Op::Cmp | Op::Bit | Op::Bic | Op::Bis | Op::Add | Op::Sub => {
-                let sl = self.loc_w(sm, sr)?;
-                let s = self.get_w(sl)?;
-                let dl = self.loc_w(dm, dr)?;
-                let d = self.get_w(dl)?;
-                let (r, keep, nz, vc) = alu(word_op_index(op), s, d);
-                if let Some(r) = r {
-                    self.put_w(dl, r)?;
-                }
-                self.cc(keep, nz, vc);
-            }
-            Op::Movb => {
-                let sl = self.loc_b(sm, sr)?;
-                let s = self.get_b(sl)?;
-                let dl = self.loc_b(dm, dr)?;
-                match dl {
-                    Loc::Reg(r) => self.set(r, s as i8 as i16 as u16),
-                    Loc::Mem(_) => self.put_b_rmw(dl, s)?,
-                }
-                self.cc(psw::C, b32(s), 0);
-            }
-            Op::Cmpb | Op::Bitb => {
-                let sl = self.loc_b(sm, sr)?;
-                let s = self.get_b(sl)?;
-                let dl = self.loc_b(dm, dr)?;
-                let d = self.get_b(dl)?;
-                if op == Op::Cmpb {
-                    self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
-                } else {
-                    self.cc(psw::C, b32(s & d), 0);
-                }
-            }
-            Op::Bicb | Op::Bisb => {
-                let sl = self.loc_b(sm, sr)?;
-                let s = self.get_b(sl)?;
-                let dl = self.loc_b(dm, dr)?;
-                let d = self.get_b(dl)?;
-                let r = if op == Op::Bicb { d & !s } else { d | s };
-                self.put_b(dl, r)?;
-                self.cc(psw::C, b32(r), 0);
-            }
-            Op::Clr => {
-                let l = self.loc_w(dm, dr)?;
-                self.put_w(l, 0)?;
-                self.cc(0, 0, 0);
-            }
-            Op::Tst => {
-                let l = self.loc_w(dm, dr)?;
-                let d = self.get_w(l)?;
-                self.cc(0, w32(d), 0);
-            }
-            Op::Com
-            | Op::Inc
-            | Op::Dec
-            | Op::Neg
-            | Op::Adc
-            | Op::Sbc
-            | Op::Ror
-            | Op::Rol
-            | Op::Asr
-            | Op::Asl => {
-                let l = self.loc_w(dm, dr)?;
-                let d = self.get_w(l)?;
-                let c_in = self.ps & psw::C;
-                let (r, vc) = single_word(op, d, c_in);
-                self.put_w(l, r)?;
-                self.cc(0, w32(r), vc);
-            }
-            Op::Swab => {
-                let l = self.loc_w(dm, dr)?;
-                let d = self.get_w(l)?;
-                let r = d.rotate_left(8);
-                self.put_w(l, r)?;
-                self.cc(0, b32(r as u8), 0);
-            }
-            Op::Sxt => {
-                // N unchanged, Z its complement: the result's own N and Z.
-                let r = if (self.nz as i32) < 0 { 0xffff } else { 0 };
-                let l = self.loc_w(dm, dr)?;
-                self.put_w(l, r)?;
-                self.cc(psw::C, w32(r), 0);
-            }
-            Op::Clrb => {
-                let l = self.loc_b(dm, dr)?;
-                self.put_b_rmw(l, 0)?;
-                self.cc(0, 0, 0);
-            }
-            Op::Tstb => {
-                let l = self.loc_b(dm, dr)?;
-                let d = self.get_b(l)?;
-                self.cc(0, b32(d), 0);
-            }
-            Op::Comb
-            | Op::Incb
-            | Op::Decb
-            | Op::Negb
-            | Op::Adcb
-            | Op::Sbcb
-            | Op::Rorb
-            | Op::Rolb
-            | Op::Asrb
-            | Op::Aslb => {
-                let l = self.loc_b(dm, dr)?;
-                let d = self.get_b(l)?;
-                let c_in = self.ps & psw::C;
-                let (r, vc) = single_byte(op, d, c_in);
-                self.put_b(l, r)?;
-                self.cc(0, b32(r), vc);
-            }
-            Op::Mfps => {
-                let v = self.psw() as u8;
-                let l = self.loc_b(dm, dr)?;
-                match l {
-                    Loc::Reg(r) => self.set(r, v as i8 as i16 as u16),
-                    Loc::Mem(_) => self.put_b_rmw(l, v)?,
-                }
-                self.cc(psw::C, b32(v), 0);
-            }
-            Op::Xor => {
-                let s = self.reg(sr);
-                let l = self.loc_w(dm, dr)?;
-                let d = self.get_w(l)?;
-                let r = d ^ s;
-                self.put_w(l, r)?;
-                self.cc(psw::C, w32(r), 0);
-            }
-            Op::Sob => {
-                let v = self.reg(sr).wrapping_sub(1);
-                self.set(sr, v);
-                if v != 0 {
-                    self.pc = self.pc.wrapping_sub((w & 0o77) * 2);
-                } else {
-                    self.cycles -= timing::SOB_EXIT_SAVES as u64;
-                }
-            }
-            Op::Br
-            | Op::Bne
-            | Op::Beq
-            | Op::Bpl
-            | Op::Bmi
-            | Op::Bvc
-            | Op::Bvs
-            | Op::Bcc
-            | Op::Bcs
-            | Op::Bge
-            | Op::Blt
-            | Op::Bgt
-            | Op::Ble
-            | Op::Bhi
-            | Op::Blos => self.branch(w, branch_taken(op, self.psw())),
-            Op::Jmp => {
-                if dm == 0 {
-                    return Err(Fault::Illegal);
-                }
-                let a = self.ea(dm, dr, 2)?;
-                self.pc = a;
-            }
-            Op::Jsr => {
-                if dm == 0 {
-                    return Err(Fault::Illegal);
-                }
-                let a = self.ea(dm, dr, 2)?;
-                let v = self.reg(sr);
-                let sp = self.r[6].wrapping_sub(2);
-                self.r[6] = sp;
-                self.wr_w(sp, v)?;
-                let link = self.pc;
-                self.set(sr, link);
-                self.pc = a;
-            }
-            Op::Rts => {
-                let target = self.reg(dr);
-                self.pc = target;
-                let v = self.pop()?;
-                self.set(dr, v);
-            }
-            Op::Mark => {
-                self.r[6] = self.pc.wrapping_add((w & 0o77) * 2);
-                self.pc = self.r[5];
-                let v = self.pop()?;
-                self.r[5] = v;
-            }
-            Op::Ccc => {
-                let bits = w & 0o17;
-                let p = self.psw();
-                self.set_psw(if w & 0o20 != 0 { p | bits } else { p & !bits });
-            }
-            _ => {
-                self.cycles -= e.cost as u64;
-                return Ok(false);
-            }
+        let done = self.operate(w, e.op)?;
+        if !done {
+            self.cycles -= e.cost as u64;
         }
-        Ok(true)
+        Ok(done)
     }
 }
 
