@@ -135,10 +135,15 @@ pub(crate) const fn branch_taken(op: Op, ps: u16) -> bool {
     }
 }
 
-/// The [`alu`] index of CMP, BIT, BIC, BIS, ADD and SUB.
+/// The byte double-operand instructions, by the index [`Core::double_b_at`] takes.
+pub(crate) const DOUBLES_B: [Op; 5] = [Op::Movb, Op::Cmpb, Op::Bitb, Op::Bicb, Op::Bisb];
+
+/// The [`alu`] index of MOV, CMP, BIT, BIC, BIS, ADD and SUB (MOV 0, see
+/// [`Core::double_at`]).
 #[inline(always)]
 pub(crate) fn word_op_index(op: Op) -> u8 {
     match op {
+        Op::Mov => 0,
         Op::Cmp => 1,
         Op::Bit => 2,
         Op::Bic => 3,
@@ -332,6 +337,100 @@ pub(crate) trait Core {
         self.wr_w(sp, v)
     }
 
+    /// A word double-operand instruction, `i` its [`alu`] index (0 MOV, which does not
+    /// read the destination), on the source value `s` and the destination `dl`.
+    #[inline(always)]
+    fn double_at(&mut self, i: u8, s: u16, dl: Loc) -> R<()> {
+        if i == 0 {
+            self.put_w(dl, s)?;
+            self.cc(psw::C, w32(s), 0);
+            return Ok(());
+        }
+        let d = self.get_w(dl)?;
+        let (r, keep, nz, vc) = alu(i, s, d);
+        if let Some(r) = r {
+            self.put_w(dl, r)?;
+        }
+        self.cc(keep, nz, vc);
+        Ok(())
+    }
+
+    /// A byte double-operand instruction, `DOUBLES_B[i]`, on the source byte `s` and the
+    /// destination `dl`.
+    #[inline(always)]
+    fn double_b_at(&mut self, i: u8, s: u8, dl: Loc) -> R<()> {
+        match i {
+            0 => {
+                match dl {
+                    Loc::Reg(r) => self.set(r, s as i8 as i16 as u16),
+                    Loc::Mem(_) => self.put_b_rmw(dl, s)?,
+                }
+                self.cc(psw::C, b32(s), 0);
+            }
+            1 => {
+                let d = self.get_b(dl)?;
+                self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
+            }
+            2 => {
+                let d = self.get_b(dl)?;
+                self.cc(psw::C, b32(s & d), 0);
+            }
+            _ => {
+                let d = self.get_b(dl)?;
+                let r = if i == 3 { d & !s } else { d | s };
+                self.put_b(dl, r)?;
+                self.cc(psw::C, b32(r), 0);
+            }
+        }
+        Ok(())
+    }
+
+    /// A word single-operand instruction of CLR-ASL (the opcode group 0050-0063) on `l`.
+    #[inline(always)]
+    fn single_at(&mut self, op: Op, l: Loc) -> R<()> {
+        match op {
+            Op::Clr => {
+                self.put_w(l, 0)?;
+                self.cc(0, 0, 0);
+            }
+            Op::Tst => {
+                let d = self.get_w(l)?;
+                self.cc(0, w32(d), 0);
+            }
+            _ => {
+                let d = self.get_w(l)?;
+                let c_in = self.carry();
+                let (r, vc) = single_word(op, d, c_in);
+                self.put_w(l, r)?;
+                self.cc(0, w32(r), vc);
+            }
+        }
+        Ok(())
+    }
+
+    /// Their byte forms (1050-1063) on `l`.
+    #[inline(always)]
+    fn single_b_at(&mut self, op: Op, l: Loc) -> R<()> {
+        match op {
+            Op::Clrb => {
+                self.put_b_rmw(l, 0)?;
+                self.cc(0, 0, 0);
+            }
+            Op::Tstb => {
+                let d = self.get_b(l)?;
+                self.cc(0, b32(d), 0);
+            }
+            _ => {
+                let d = self.get_b(l)?;
+                let c_in = self.carry();
+                let (r, vc) = single_byte(op, d, c_in);
+                self.put_b(l, r)?;
+                self.cc(0, b32(r), vc);
+            }
+        }
+        Ok(())
+    }
+
     /// The instructions that can neither change PS bits 4-8 nor take a trap by themselves
     /// (a bus error, and JMP or JSR to a register, aside), in any addressing mode, the
     /// decode table's cost already charged: the double- and single-operand word and byte
@@ -344,72 +443,30 @@ pub(crate) trait Core {
         let sm = (w >> 9) & 7;
         let sr = ((w >> 6) & 7) as usize;
         match op {
-            // ---- double operand, word ----
-            Op::Mov => {
-                let s = if sm == 0 {
-                    self.reg(sr)
-                } else {
-                    let a = self.ea(sm, sr, 2)?;
-                    self.rd_w(a)?
-                };
-                let d = self.loc_w(dm, dr)?;
-                self.put_w(d, s)?;
-                self.cc(psw::C, w32(s), 0);
-            }
-            Op::Cmp | Op::Bit | Op::Bic | Op::Bis | Op::Add | Op::Sub => {
+            // ---- double operand ----
+            Op::Mov | Op::Cmp | Op::Bit | Op::Bic | Op::Bis | Op::Add | Op::Sub => {
                 let sl = self.loc_w(sm, sr)?;
                 let s = self.get_w(sl)?;
                 let dl = self.loc_w(dm, dr)?;
-                let d = self.get_w(dl)?;
-                let (r, keep, nz, vc) = alu(word_op_index(op), s, d);
-                if let Some(r) = r {
-                    self.put_w(dl, r)?;
-                }
-                self.cc(keep, nz, vc);
+                self.double_at(word_op_index(op), s, dl)?;
             }
-            // ---- double operand, byte ----
-            Op::Movb => {
+            Op::Movb | Op::Cmpb | Op::Bitb | Op::Bicb | Op::Bisb => {
                 let sl = self.loc_b(sm, sr)?;
                 let s = self.get_b(sl)?;
                 let dl = self.loc_b(dm, dr)?;
-                match dl {
-                    Loc::Reg(r) => self.set(r, s as i8 as i16 as u16),
-                    Loc::Mem(_) => self.put_b_rmw(dl, s)?,
-                }
-                self.cc(psw::C, b32(s), 0);
+                let i = match op {
+                    Op::Movb => 0,
+                    Op::Cmpb => 1,
+                    Op::Bitb => 2,
+                    Op::Bicb => 3,
+                    _ => 4,
+                };
+                self.double_b_at(i, s, dl)?;
             }
-            Op::Cmpb | Op::Bitb => {
-                let sl = self.loc_b(sm, sr)?;
-                let s = self.get_b(sl)?;
-                let dl = self.loc_b(dm, dr)?;
-                let d = self.get_b(dl)?;
-                if op == Op::Cmpb {
-                    self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
-                } else {
-                    self.cc(psw::C, b32(s & d), 0);
-                }
-            }
-            Op::Bicb | Op::Bisb => {
-                let sl = self.loc_b(sm, sr)?;
-                let s = self.get_b(sl)?;
-                let dl = self.loc_b(dm, dr)?;
-                let d = self.get_b(dl)?;
-                let r = if op == Op::Bicb { d & !s } else { d | s };
-                self.put_b(dl, r)?;
-                self.cc(psw::C, b32(r), 0);
-            }
-            // ---- single operand, word ----
-            Op::Clr => {
-                let l = self.loc_w(dm, dr)?;
-                self.put_w(l, 0)?;
-                self.cc(0, 0, 0);
-            }
-            Op::Tst => {
-                let l = self.loc_w(dm, dr)?;
-                let d = self.get_w(l)?;
-                self.cc(0, w32(d), 0);
-            }
-            Op::Com
+            // ---- single operand ----
+            Op::Clr
+            | Op::Tst
+            | Op::Com
             | Op::Inc
             | Op::Dec
             | Op::Neg
@@ -420,11 +477,7 @@ pub(crate) trait Core {
             | Op::Asr
             | Op::Asl => {
                 let l = self.loc_w(dm, dr)?;
-                let d = self.get_w(l)?;
-                let c_in = self.carry();
-                let (r, vc) = single_word(op, d, c_in);
-                self.put_w(l, r)?;
-                self.cc(0, w32(r), vc);
+                self.single_at(op, l)?;
             }
             Op::Swab => {
                 let l = self.loc_w(dm, dr)?;
@@ -440,18 +493,9 @@ pub(crate) trait Core {
                 self.put_w(l, r)?;
                 self.cc(psw::C, w32(r), 0);
             }
-            // ---- single operand, byte ----
-            Op::Clrb => {
-                let l = self.loc_b(dm, dr)?;
-                self.put_b_rmw(l, 0)?;
-                self.cc(0, 0, 0);
-            }
-            Op::Tstb => {
-                let l = self.loc_b(dm, dr)?;
-                let d = self.get_b(l)?;
-                self.cc(0, b32(d), 0);
-            }
-            Op::Comb
+            Op::Clrb
+            | Op::Tstb
+            | Op::Comb
             | Op::Incb
             | Op::Decb
             | Op::Negb
@@ -462,11 +506,7 @@ pub(crate) trait Core {
             | Op::Asrb
             | Op::Aslb => {
                 let l = self.loc_b(dm, dr)?;
-                let d = self.get_b(l)?;
-                let c_in = self.carry();
-                let (r, vc) = single_byte(op, d, c_in);
-                self.put_b(l, r)?;
-                self.cc(0, b32(r), vc);
+                self.single_b_at(op, l)?;
             }
             Op::Mfps => {
                 let v = self.psw() as u8;

@@ -87,7 +87,7 @@
 
 use crate::cpu::{Bus, BusError, Cpu, Fault, psw};
 use crate::decode::{Entry, Op};
-use crate::execute::{Core, Loc, R, alu, b32, nz_bits, single_byte, single_word, sub8, w32};
+use crate::execute::{Core, Loc, R, alu, nz_bits, w32};
 use crate::timing;
 
 /// The fast path's handlers, one per decode-table [`Entry::kind`]: what the word's
@@ -141,7 +141,7 @@ pub(crate) mod kind {
     pub const SINGLES_B: [Op; 12] = crate::decode::SINGLE_B;
 
     /// The byte double-operand instructions of [`DOUBLE_B`], in index order.
-    pub const DOUBLES_B: [Op; 5] = [Op::Movb, Op::Cmpb, Op::Bitb, Op::Bicb, Op::Bisb];
+    pub const DOUBLES_B: [Op; 5] = crate::execute::DOUBLES_B;
 
     /// The single-operand instructions of [`SINGLE`], in index order (opcode order).
     pub const SINGLES: [Op; 12] = crate::decode::SINGLE;
@@ -485,49 +485,14 @@ impl<B: Bus> Fast<'_, B> {
     #[inline(always)]
     fn single(&mut self, w: u16, op: Op) -> R<()> {
         let l = self.single_loc(w);
-        match op {
-            Op::Clr => {
-                self.put_w(l, 0)?;
-                self.cc(0, 0, 0);
-            }
-            Op::Tst => {
-                let d = self.get_w(l)?;
-                self.cc(0, w32(d), 0);
-            }
-            _ => {
-                let d = self.get_w(l)?;
-                let c_in = self.ps & psw::C;
-                let (r, vc) = single_word(op, d, c_in);
-                self.put_w(l, r)?;
-                self.cc(0, w32(r), vc);
-            }
-        }
-        Ok(())
+        self.single_at(op, l)
     }
 
-    /// A byte single-operand instruction (`kind::SINGLES_B`) on `R` or `(R)`, R0-R6 (the
-    /// general arm's byte forms).
+    /// A byte single-operand instruction (`kind::SINGLES_B`) on `R` or `(R)`, R0-R6.
     #[inline(always)]
     fn single_b(&mut self, w: u16, op: Op) -> R<()> {
         let l = self.single_loc(w);
-        match op {
-            Op::Clrb => {
-                self.put_b_rmw(l, 0)?;
-                self.cc(0, 0, 0);
-            }
-            Op::Tstb => {
-                let d = self.get_b(l)?;
-                self.cc(0, b32(d), 0);
-            }
-            _ => {
-                let d = self.get_b(l)?;
-                let c_in = self.ps & psw::C;
-                let (r, vc) = single_byte(op, d, c_in);
-                self.put_b(l, r)?;
-                self.cc(0, b32(r), vc);
-            }
-        }
-        Ok(())
+        self.single_b_at(op, l)
     }
 
     /// An operand of `kind::IMM` or `kind::DOUBLE_B`: `R` or `(R)` with R0-R6, `#n` (mode
@@ -559,30 +524,7 @@ impl<B: Bus> Fast<'_, B> {
         let sl = self.simple_loc(sm, sr)?;
         let s = self.get_b(sl)?;
         let dl = self.simple_loc(dm, dr)?;
-        match i {
-            0 => {
-                match dl {
-                    Loc::Reg(r) => self.r[r] = s as i8 as i16 as u16,
-                    Loc::Mem(_) => self.put_b_rmw(dl, s)?,
-                }
-                self.cc(psw::C, b32(s), 0);
-            }
-            1 => {
-                let d = self.get_b(dl)?;
-                self.cc(0, b32(s.wrapping_sub(d)), sub8(s, d) & 0o3);
-            }
-            2 => {
-                let d = self.get_b(dl)?;
-                self.cc(psw::C, b32(s & d), 0);
-            }
-            _ => {
-                let d = self.get_b(dl)?;
-                let r = if i == 3 { d & !s } else { d | s };
-                self.put_b(dl, r)?;
-                self.cc(psw::C, b32(r), 0);
-            }
-        }
-        Ok(())
+        self.double_b_at(i, s, dl)
     }
 
     /// [`Fast::double`] where an operand may also be an immediate or a relative address
@@ -594,18 +536,7 @@ impl<B: Bus> Fast<'_, B> {
         let sl = self.simple_loc(sm, sr)?;
         let s = self.get_w(sl)?;
         let dl = self.simple_loc(dm, dr)?;
-        if i == 0 {
-            self.put_w(dl, s)?;
-            self.cc(psw::C, w32(s), 0);
-            return Ok(());
-        }
-        let d = self.get_w(dl)?;
-        let (r, keep, nz, vc) = alu(i, s, d);
-        if let Some(r) = r {
-            self.put_w(dl, r)?;
-        }
-        self.cc(keep, nz, vc);
-        Ok(())
+        self.double_at(i, s, dl)
     }
 
     /// [`Fast::exec_general`] out of line ([`general_arm`]), the state passed and given back
