@@ -987,38 +987,16 @@ impl Cpu {
     #[inline(always)]
     fn fast_double<B: Bus>(&mut self, bus: &mut B, w: u16, fast: u8) -> R<()> {
         use crate::decode::Fast;
-        let sr = ((w >> 6) & 7) as usize;
-        let dr = (w & 7) as usize;
-        let s = if w & 0o7000 == 0 {
-            self.r[sr]
-        } else {
-            let a = self.r[sr];
-            self.core(bus).rd_w(a)?
+        let (sr, dr) = (((w >> 6) & 7) as usize, (w & 7) as usize);
+        let at = |mem: bool, r: usize, cpu: &Cpu| {
+            if mem { Loc::Mem(cpu.r[r]) } else { Loc::Reg(r) }
         };
-        let dmem = w & 0o70 != 0;
-        let da = self.r[dr];
+        let sl = at(w & 0o7000 != 0, sr, self);
+        let dl = at(w & 0o70 != 0, dr, self);
         let mut x = self.core(bus);
-        if fast == Fast::MOV {
-            if dmem {
-                x.wr_w(da, s)?;
-            } else {
-                x.set(dr, s);
-            }
-            x.cc(psw::C, w32(s), 0);
-            return Ok(());
-        }
-        let d = if dmem { x.rd_w(da)? } else { x.reg(dr) };
+        let s = x.get_w(sl)?;
         // `Fast` numbers MOV..SUB from 1, `alu` from 0.
-        let (r, keep, nz, vc) = alu(fast - Fast::MOV, s, d);
-        if let Some(r) = r {
-            if dmem {
-                x.wr_w(da, r)?;
-            } else {
-                x.set(dr, r);
-            }
-        }
-        x.cc(keep, nz, vc);
-        Ok(())
+        x.double_at(fast - Fast::MOV, s, dl)
     }
 
     /// HALT-mode instruction 000030, as UKNCBTL describes it: clear R0, then until bit 7

@@ -431,7 +431,9 @@ impl<B: Bus> Fast<'_, B> {
     }
 
     /// A word double-operand instruction (`kind::DOUBLE[i]`) on R0-R6, each operand in
-    /// mode 0 or 1 (the executor's `fast_double`); `mem` false: both in mode 0.
+    /// mode 0 or 1 (the executor's `fast_double`), `mem` saying which are `(R)`. Written out
+    /// rather than through [`Core::double_at`]: with that, the memory loop measured 40.4
+    /// host instructions per guest instruction against 34.4.
     #[inline(always)]
     fn double(&mut self, w: u16, i: u8, mem: Mem, dr: usize) -> R<()> {
         let sr = ((w >> 6) & 7) as usize;
