@@ -78,6 +78,13 @@
 //! deferral (`(R)+`, `-(R)` and `X(R)` besides): 51.7 on 791401, but 5 % slower by the
 //! clock in 5 runs in turn (the cause not found).
 //!
+//! The general arm and the immediate, byte and single-operand handlers run the executor's
+//! own code (`Core::operate` and the tails `Core::double_at`, `double_b_at`, `single_at`,
+//! `single_b_at`), this loop's state implementing `Core`, where this module had a copy of
+//! it: (a) 30.5 -> 29.0, (b) 34.4 -> 34.4, 791401 53.8 -> 55.0; by the clock, in turn with
+//! the build before: the register loop best 398.9 against 389.3 MIPS (6 rounds), 791401
+//! 100.5-116.9 against 96.0-108.6 MIPS (6 runs).
+//!
 //! Semantics and timing are the general executor's: the same helpers compute the results
 //! and V and C (N and Z follow from the same results), the decode table's cost is charged
 //! once per instruction, the same bus transfers happen in the same order with the same
